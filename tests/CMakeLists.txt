@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(core)
+add_subdirectory(dynamics)
+if(TT_WITH_DDS)
+  add_subdirectory(msgs)
+  add_subdirectory(dds)
+endif()
