@@ -1,3 +1,4 @@
 add_subdirectory(core)
 add_subdirectory(dynamics)
+add_subdirectory(planning)
 add_subdirectory(app)
