@@ -20,6 +20,9 @@ function(tt_warnings target)
                          -Wno-sign-conversion -Wnon-virtual-dtor -Woverloaded-virtual)
 endfunction()
 
+# Every executable lands in one folder so the launcher finds its siblings.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
 # Where the shared reference data lives (../shared/refdata beside the checkout).
 set(TT_REFDATA_DIR "${PROJECT_SOURCE_DIR}/../shared/refdata" CACHE PATH "Reference cases")
 
@@ -39,6 +42,7 @@ if(TT_WITH_DDS)
   add_subdirectory(services)
 endif()
 add_subdirectory(clients)
+add_subdirectory(deploy)
 
 if(CMAKE_PROJECT_NAME STREQUAL PROJECT_NAME AND BUILD_TESTING)
   add_subdirectory(tests)
