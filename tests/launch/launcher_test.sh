@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# tt-launch against plain shell processes (no DDS): output prefixing, a child that dies stops the rest and
+# is named with its status, a successful task ends the deployment with 0, Ctrl-C stops everyone cleanly,
+# and a malformed file is refused with the field named.
+set -u
+launch="$1"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+echo '<profiles/>' > "$work/p.xml"
+failures=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; failures=$((failures + 1)); fi; }
+
+deployment() {  # $1 = file, $2 = JSON of the extra processes
+  cat > "$1" <<JSON
+{"name": "t", "profile_file": "p.xml", "profile": "local", "domain_id": 3,
+ "rig": {"backend": "twin", "processes": [{"name": "sleeper", "executable": "sleep", "args": ["30"]}]},
+ "processes": [$2]}
+JSON
+}
+
+# A child that dies: the launcher names it, stops the sleeper, and fails.
+deployment "$work/dies.json" '{"name": "dier", "executable": "sh", "args": ["-c", "echo hello; sleep 0.3; exit 3"]}'
+out="$(timeout 20 "$launch" "$work/dies.json" 2>&1)"; rc=$?
+check "a dying child makes the launcher fail" '[ $rc -eq 1 ]'
+check "output is prefixed with the process name" 'grep -q "^\[dier\] hello$" <<<"$out"'
+check "the dead child is named with its exit status" 'grep -q "dier (pid [0-9]*) died with exit status 3" <<<"$out"'
+check "the others are stopped" 'grep -q "sleeper ended with killed by signal" <<<"$out"'
+
+# A task that succeeds ends the deployment with 0; the environment carries the deployment's settings.
+deployment "$work/task.json" '{"name": "job", "executable": "sh", "args": ["-c", "echo domain=$TT_DOMAIN_ID profile=$TT_DDS_PROFILE; exit 0"], "task": true}'
+out="$(timeout 20 "$launch" "$work/task.json" 2>&1)"; rc=$?
+check "a successful task ends the deployment with 0" '[ $rc -eq 0 ]'
+check "children get the domain id and profile" 'grep -q "^\[job\] domain=3 profile=local$" <<<"$out"'
+
+# A failing task's status is the launcher's.
+deployment "$work/taskfail.json" '{"name": "job", "executable": "sh", "args": ["-c", "exit 4"], "task": true}'
+timeout 20 "$launch" "$work/taskfail.json" >/dev/null 2>&1; rc=$?
+check "a failing task's status is returned" '[ $rc -eq 4 ]'
+
+# SIGINT (Ctrl-C) stops all children and returns 0 when they exit cleanly.
+deployment "$work/int.json" '{"name": "trap", "executable": "sh", "args": ["-c", "trap \"echo bye; exit 0\" TERM; while true; do sleep 0.05; done"]}'
+sed -i 's/"executable": "sleep", "args": \["30"\]/"executable": "sh", "args": ["-c", "trap \\"exit 0\\" TERM; while true; do sleep 0.05; done"]/' "$work/int.json"
+timeout 20 "$launch" "$work/int.json" > "$work/int.out" 2>&1 & pid=$!
+sleep 0.5; kill -INT $pid; wait $pid; rc=$?
+check "Ctrl-C stops everything with status 0" '[ $rc -eq 0 ]'
+check "children saw the stop" 'grep -q "^\[trap\] bye$" "$work/int.out"'
+
+# A missing executable is a failure, not a hang.
+deployment "$work/missing.json" '{"name": "ghost", "executable": "/nonexistent/tt-ghost"}'
+out="$(timeout 20 "$launch" "$work/missing.json" 2>&1)"; rc=$?
+check "a missing executable fails the launch" '[ $rc -ne 0 ] && grep -q "ghost" <<<"$out"'
+
+# Malformed files name what is wrong.
+echo '{"profile_file": "p.xml", "profile": "local", "domain_id": "x", "rig": {}}' > "$work/bad.json"
+out="$("$launch" --dry-run "$work/bad.json" 2>&1)"; rc=$?
+check "a bad domain id is named" '[ $rc -eq 2 ] && grep -q "domain_id" <<<"$out"'
+echo '{not json' > "$work/bad2.json"
+out="$("$launch" --dry-run "$work/bad2.json" 2>&1)"; rc=$?
+check "non-JSON is refused" '[ $rc -eq 2 ] && grep -q "not valid JSON" <<<"$out"'
+
+echo "$failures failure(s)"
+[ $failures -eq 0 ]
