@@ -15,7 +15,7 @@ using Mat3 = Eigen::Matrix3d;
 struct ActuatorLimits {
   double length_min{0.50};       ///< shortest stroke position [m]
   double length_max{1.20};       ///< longest stroke position [m]
-  double force_min{0.0};         ///< least compressive force allowed [N]; > 0 means "must push"
+  double force_min{1.0};         ///< least compressive force allowed [N]; > 0 means "must push"
   double force_max{2000.0};      ///< largest compressive force [N]
   double speed_max{1.5};         ///< |dl/dt| limit [m/s]
   double acceleration_max{30.0}; ///< |d2l/dt2| limit [m/s^2]
@@ -23,8 +23,10 @@ struct ActuatorLimits {
 
 /// The platform as a rigid body.
 struct PlatformInertia {
-  double mass{2.0};                                 ///< [kg]
-  Mat3 inertia_body{Mat3::Identity() * 0.0};        ///< about the centroid, platform frame [kg m^2]
+  double mass{2.0};  ///< [kg]
+  /// About the centroid, platform frame [kg m^2]; default: the 2 kg uniform equilateral plate of radius 0.2 m,
+  /// diag(m d^2/8, m d^2/8, m d^2/4), so that a default Mechanism{} is the paper's rig and validates.
+  Mat3 inertia_body{Eigen::Vector3d(0.01, 0.01, 0.02).asDiagonal()};
 };
 
 struct Mechanism {

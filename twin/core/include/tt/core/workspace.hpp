@@ -15,8 +15,16 @@ struct WorkspaceVerdict {
 };
 
 /// Check a centroid under a load: stroke limits, force signs and limits, cable tension, stability, and the
-/// distance to a singularity.
+/// distance to a singularity. A zero load uses the closed forms (unloaded_statics), any other load
+/// inverse_statics.
 [[nodiscard]] WorkspaceVerdict check_workspace(const Mechanism& mechanism, const Vec3& r_world,
                                                const Wrench& load = {});
+
+/// The same checks on an equilibrium already computed (e.g. by forward_statics). Violation names, in this
+/// order: "no_equilibrium" (statics did not converge: nothing else is checked), "stroke_min[i]",
+/// "stroke_max[i]", "force_min[i]" (f_i below actuator.force_min, or f_i <= 0: the strut would pull),
+/// "force_max[i]", "cable_slack[i]" (T_i <= cable_tension_min, or T_i <= 0), "unstable", "singular"
+/// (condition number of dl/dr above condition_number_max).
+[[nodiscard]] WorkspaceVerdict check_equilibrium(const Mechanism& mechanism, const StaticsResult& statics);
 
 }  // namespace tt

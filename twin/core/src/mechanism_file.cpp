@@ -1,0 +1,138 @@
+#include "tt/core/mechanism_file.hpp"
+
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace tt {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::invalid_argument(path + ": " + what);
+}
+
+const json& member(const json& object, const std::string& path, const char* name) {
+  const auto it = object.find(name);
+  if (it == object.end()) fail(path + "." + name, "missing");
+  return *it;
+}
+
+double number(const json& value, const std::string& path) {
+  if (!value.is_number()) fail(path, "must be a number");
+  return value.get<double>();  // range is checked by validate(), which names the same path
+}
+
+double number_member(const json& object, const std::string& path, const char* name) {
+  return number(member(object, path, name), path + "." + name);
+}
+
+const json& checked_object(const json& value, const std::string& here, std::initializer_list<const char*> known) {
+  if (!value.is_object()) fail(here, "must be an object");
+  for (const auto& [key, unused] : value.items()) {
+    bool found = false;
+    for (const char* k : known) found = found || key == k;
+    if (!found) fail(here + "." + key, "unknown field");
+  }
+  return value;
+}
+
+const json& object_member(const json& object, const std::string& path, const char* name,
+                          std::initializer_list<const char*> known) {
+  return checked_object(member(object, path, name), path + "." + name, known);
+}
+
+}  // namespace
+
+Mechanism mechanism_from_json(std::string_view json_text) {
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(std::string("mechanism file: not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) fail("mechanism file", "must be a JSON object");
+  const std::string m = "mechanism";
+  const auto found = root.find(m);
+  if (found == root.end()) fail(m, "missing");
+  const json& mj = checked_object(*found, m,
+                                  {"d", "D", "k", "spring_damping", "cable_tension_min", "condition_number_max",
+                                   "actuator", "platform"});
+  Mechanism out;
+  out.d = number_member(mj, m, "d");
+  out.D = number_member(mj, m, "D");
+  out.k = number_member(mj, m, "k");
+  out.spring_damping = number_member(mj, m, "spring_damping");
+  out.cable_tension_min = number_member(mj, m, "cable_tension_min");
+  out.condition_number_max = number_member(mj, m, "condition_number_max");
+
+  const json& aj = object_member(mj, m, "actuator",
+                                 {"length_min", "length_max", "force_min", "force_max", "speed_max",
+                                  "acceleration_max"});
+  const std::string a = m + ".actuator";
+  out.actuator.length_min = number_member(aj, a, "length_min");
+  out.actuator.length_max = number_member(aj, a, "length_max");
+  out.actuator.force_min = number_member(aj, a, "force_min");
+  out.actuator.force_max = number_member(aj, a, "force_max");
+  out.actuator.speed_max = number_member(aj, a, "speed_max");
+  out.actuator.acceleration_max = number_member(aj, a, "acceleration_max");
+
+  const json& pj = object_member(mj, m, "platform", {"mass", "inertia_body"});
+  const std::string p = m + ".platform";
+  out.platform.mass = number_member(pj, p, "mass");
+  const json& ij = member(pj, p, "inertia_body");
+  const std::string ip = p + ".inertia_body";
+  if (!ij.is_array() || ij.size() != 3) fail(ip, "must be a 3 x 3 array of rows");
+  for (std::size_t r = 0; r < 3; ++r) {
+    const std::string rp = ip + "[" + std::to_string(r) + "]";
+    if (!ij[r].is_array() || ij[r].size() != 3) fail(rp, "must be an array of 3 numbers");
+    for (std::size_t c = 0; c < 3; ++c) {
+      out.platform.inertia_body(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+          number(ij[r][c], rp + "[" + std::to_string(c) + "]");
+    }
+  }
+  validate(out);
+  return out;
+}
+
+Mechanism load_mechanism(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("mechanism file " + path.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return mechanism_from_json(text.str());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("mechanism file " + path.string() + ": " + e.what());
+  }
+}
+
+std::string mechanism_to_json(const Mechanism& m) {
+  json inertia = json::array();
+  for (int r = 0; r < 3; ++r) {
+    inertia.push_back({m.platform.inertia_body(r, 0), m.platform.inertia_body(r, 1), m.platform.inertia_body(r, 2)});
+  }
+  const nlohmann::ordered_json out = {
+      {"mechanism",
+       {{"d", m.d},
+        {"D", m.D},
+        {"k", m.k},
+        {"spring_damping", m.spring_damping},
+        {"cable_tension_min", m.cable_tension_min},
+        {"condition_number_max", m.condition_number_max},
+        {"actuator",
+         {{"length_min", m.actuator.length_min},
+          {"length_max", m.actuator.length_max},
+          {"force_min", m.actuator.force_min},
+          {"force_max", m.actuator.force_max},
+          {"speed_max", m.actuator.speed_max},
+          {"acceleration_max", m.actuator.acceleration_max}}},
+        {"platform", {{"mass", m.platform.mass}, {"inertia_body", inertia}}}}}};
+  return out.dump(2) + "\n";
+}
+
+}  // namespace tt
