@@ -1,1 +1,6 @@
-# filled in by its owner
+# Tests of the dynamic twin against ../shared/refdata and closed forms. Label unit; long runs also slow.
+add_executable(tt_dynamics_refdata_test refdata_scenarios_test.cpp)
+target_link_libraries(tt_dynamics_refdata_test PRIVATE tt::dynamics nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tt_dynamics_refdata_test PRIVATE TT_REFDATA_DIR="${TT_REFDATA_DIR}")
+tt_warnings(tt_dynamics_refdata_test)
+gtest_discover_tests(tt_dynamics_refdata_test PROPERTIES LABELS unit)
