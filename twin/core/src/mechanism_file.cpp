@@ -1,9 +1,11 @@
 #include "tt/core/mechanism_file.hpp"
 
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -46,13 +48,59 @@ const json& object_member(const json& object, const std::string& path, const cha
   return checked_object(member(object, path, name), path + "." + name, known);
 }
 
+// Where the parser is in the document, so that a number the parser itself rejects (1e999 overflows a
+// double: the only way a non-finite value can be written in JSON) is reported under its field's name.
+class PathTracker {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({false, {}, 0}); break;
+      case json::parse_event_t::array_start: frames_.push_back({true, {}, 0}); break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        advance();
+        break;
+      case json::parse_event_t::key: frames_.back().key = parsed.get<std::string>(); break;
+      case json::parse_event_t::value: advance(); break;
+    }
+    return true;
+  }
+
+  [[nodiscard]] std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        out += "[" + std::to_string(f.index) + "]";
+      } else if (!f.key.empty()) {
+        out += (out.empty() ? "" : ".") + f.key;
+      }
+    }
+    return out.empty() ? "mechanism file" : out;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::string key;
+    std::size_t index;
+  };
+  void advance() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 Mechanism mechanism_from_json(std::string_view json_text) {
   json root;
+  PathTracker tracker;
   try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+    root = json::parse(json_text, std::ref(tracker));
+  } catch (const json::out_of_range& e) {
+    fail(tracker.path(), std::string("must be finite (") + e.what() + ")");
+  } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("mechanism file: not valid JSON: ") + e.what());
   }
   if (!root.is_object()) fail("mechanism file", "must be a JSON object");
