@@ -7,4 +7,6 @@ function(tt_feedforward_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endfunction()
 
+tt_feedforward_test(feedforward_test)
+tt_feedforward_test(periodic_test)
 tt_feedforward_test(tracking_test)

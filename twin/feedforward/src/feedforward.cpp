@@ -43,6 +43,7 @@ const char* to_string(Status status) {
     case Status::non_finite: return "non_finite";
     case Status::singular: return "singular";
     case Status::degenerate_length: return "degenerate_length";
+    case Status::invalid_time: return "invalid_time";
   }
   return "unknown";
 }
@@ -236,7 +237,7 @@ OrientationState advance_along(const FeedForwardModel& model, const OrientationS
   };
   report(Status::ok);
   if (!std::isfinite(time_end) || !std::isfinite(state.time) || time_end < state.time || !(max_step > 0.0)) {
-    report(Status::non_finite);
+    report(Status::invalid_time);
     return state;
   }
   const double span = time_end - state.time;
@@ -301,7 +302,7 @@ OrientationState advance(const FeedForwardModel& model, const OrientationState& 
                          from.centroid.acceleration.allFinite() && to.centroid.position.allFinite() &&
                          to.centroid.velocity.allFinite() && to.centroid.acceleration.allFinite();
   if (!ok_times || !ok_values) {
-    if (status_out != nullptr) *status_out = Status::non_finite;
+    if (status_out != nullptr) *status_out = ok_times ? Status::non_finite : Status::invalid_time;
     return state;
   }
   const QuinticHermite segment(from, to);

@@ -73,6 +73,7 @@ enum class Status {
   non_finite,         ///< an input or a result was NaN or infinite
   singular,           ///< the actuator directions are (nearly) coplanar: no force balance
   degenerate_length,  ///< an actuator or spring of zero length
+  invalid_time,       ///< time not finite, or not increasing (advance), or the state is not at `from`
 };
 
 [[nodiscard]] const char* to_string(Status status);
@@ -104,8 +105,9 @@ struct Evaluation {
 [[nodiscard]] OrientationState equilibrium_state(const FeedForwardModel& model, const PathPoint& point);
 
 /// Integrate the orientation dynamics along `path` from state.time to `time_end` with fixed-step RK4 of at
-/// most `max_step` seconds (the last step shortened to land exactly). `time_end < state.time` is not allowed.
-/// Returns the new state; a non-finite result keeps the status in `status_out` if given.
+/// most `max_step` seconds (equal steps that land exactly on time_end). time_end < state.time, or a
+/// max_step that is not positive, leaves the state unchanged with Status::invalid_time. If an evaluation
+/// fails the integration stops there (the returned state's time says where) and the status says why.
 [[nodiscard]] OrientationState advance_along(const FeedForwardModel& model, const OrientationState& state,
                                              const CentroidPath& path, double time_end, double max_step = 5e-4,
                                              Status* status_out = nullptr);
