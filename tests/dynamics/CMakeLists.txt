@@ -4,3 +4,8 @@ target_link_libraries(tt_dynamics_refdata_test PRIVATE tt::dynamics nlohmann_jso
 target_compile_definitions(tt_dynamics_refdata_test PRIVATE TT_REFDATA_DIR="${TT_REFDATA_DIR}")
 tt_warnings(tt_dynamics_refdata_test)
 gtest_discover_tests(tt_dynamics_refdata_test PROPERTIES LABELS unit)
+
+add_executable(tt_dynamics_physics_test physics_test.cpp)
+target_link_libraries(tt_dynamics_physics_test PRIVATE tt::dynamics GTest::gtest_main)
+tt_warnings(tt_dynamics_physics_test)
+gtest_discover_tests(tt_dynamics_physics_test PROPERTIES LABELS unit)
