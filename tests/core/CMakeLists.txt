@@ -13,3 +13,8 @@ tt_core_test(test_kinematics)
 tt_core_test(test_statics)
 tt_core_test(test_statics_jacobian)
 tt_core_test(test_workspace)
+
+# The real ttctl binary, driven through pipes.
+tt_core_test(test_ttctl_kinematics)
+target_compile_definitions(test_ttctl_kinematics PRIVATE TTCTL_PATH="$<TARGET_FILE:ttctl>")
+add_dependencies(test_ttctl_kinematics ttctl)

@@ -52,7 +52,7 @@ std::optional<Vec3> forward_kinematics(const Mechanism& mechanism, const Vec3& l
 Vec3 euler_zyx(const Mat3& A) {
   // A = Rz(psi) Ry(theta) Rx(phi): A(2,0) = -sin theta, A(1,0)/A(0,0) = tan psi, A(2,1)/A(2,2) = tan phi.
   const double psi = std::atan2(A(1, 0), A(0, 0));
-  const double theta = std::atan2(-A(2, 0), std::hypot(A(0, 0), A(1, 0)));
+  const double theta = std::atan2(-A(2, 0), std::hypot(A(0, 0), A(1, 0))) + 0.0;  // + 0.0: no "-0" output
   const double phi = std::atan2(A(2, 1), A(2, 2));
   return {psi, theta, phi};
 }
