@@ -1,4 +1,5 @@
 add_subdirectory(core)
 add_subdirectory(dynamics)
+add_subdirectory(feedforward)
 add_subdirectory(planning)
 add_subdirectory(app)

@@ -13,3 +13,4 @@ target_link_libraries(tt_feedforward
   PRIVATE spdlog::spdlog)
 target_compile_features(tt_feedforward PUBLIC cxx_std_20)
 tt_warnings(tt_feedforward)
+set_target_properties(tt_feedforward PROPERTIES POSITION_INDEPENDENT_CODE ON)
