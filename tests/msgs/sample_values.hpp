@@ -40,7 +40,7 @@ constexpr std::uint32_t enum_size(tt::ProcessMode) { return 5; }
 template <class F> void for_each_field(const tt::MessageHeader*, F&& f) {
   TT_FIELD(stamp_ns); TT_FIELD(seq); TT_FIELD(writer_id);
 }
-template <class F> void for_each_field(const tt::ActuatorLimits*, F&& f) {
+template <class F> void for_each_field(const tt::RigActuatorLimits*, F&& f) {
   TT_FIELD(length_min); TT_FIELD(length_max); TT_FIELD(force_min); TT_FIELD(force_max); TT_FIELD(speed_max);
   TT_FIELD(acceleration_max);
 }
