@@ -1,0 +1,149 @@
+#include "tt/convert/rig_description.hpp"
+
+#include <stdexcept>
+
+namespace tt::convert {
+namespace {
+
+tt::ActuatorModel to_msg(dynamics::ActuatorModel model) {
+  switch (model) {
+    case dynamics::ActuatorModel::rigid: return tt::ACTUATOR_MODEL_RIGID;
+    case dynamics::ActuatorModel::servo: return tt::ACTUATOR_MODEL_SERVO;
+    case dynamics::ActuatorModel::hydraulic: return tt::ACTUATOR_MODEL_HYDRAULIC;
+  }
+  throw std::invalid_argument("unknown actuator model");
+}
+
+dynamics::ActuatorModel from_msg(tt::ActuatorModel model) {
+  switch (model) {
+    case tt::ACTUATOR_MODEL_RIGID: return dynamics::ActuatorModel::rigid;
+    case tt::ACTUATOR_MODEL_SERVO: return dynamics::ActuatorModel::servo;
+    case tt::ACTUATOR_MODEL_HYDRAULIC: return dynamics::ActuatorModel::hydraulic;
+  }
+  throw std::invalid_argument("RigDescription.actuator_model: unknown value " + std::to_string(static_cast<int>(model)));
+}
+
+}  // namespace
+
+tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend, const std::string& version,
+                                double command_timeout) {
+  const Mechanism& m = model.mechanism;
+  tt::RigDescription d;
+  d.version(version);
+  d.backend(backend == Backend::twin ? tt::BACKEND_TWIN : tt::BACKEND_HARDWARE);
+  d.platform_node_radius(m.d);
+  d.base_node_radius(m.D);
+  d.spring_stiffness(m.k);
+  d.spring_damping(m.spring_damping);
+  d.cable_tension_min(m.cable_tension_min);
+  tt::RigActuatorLimits limits;
+  limits.length_min(m.actuator.length_min);
+  limits.length_max(m.actuator.length_max);
+  limits.force_min(m.actuator.force_min);
+  limits.force_max(m.actuator.force_max);
+  limits.speed_max(m.actuator.speed_max);
+  limits.acceleration_max(m.actuator.acceleration_max);
+  d.actuator_limits(limits);
+  d.platform_mass(m.platform.mass);
+  std::array<double, 9> inertia{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) inertia[static_cast<std::size_t>(3 * r + c)] = m.platform.inertia_body(r, c);
+  d.platform_inertia_body(inertia);
+  d.payload_mass(model.payload_mass);
+  d.gravity_base({0.0, 0.0, model.gravity ? -model.gravity_acceleration : 0.0});
+  d.actuator_model(to_msg(model.actuator.model));
+  tt::ServoParameters servo;
+  servo.stiffness(model.actuator.servo.k_a);
+  servo.damping(model.actuator.servo.c_a);
+  d.servo(servo);
+  const dynamics::HydraulicParams& h = model.actuator.hydraulic;
+  tt::HydraulicParameters hydraulic;
+  hydraulic.bore_diameter(h.bore_diameter);
+  hydraulic.rod_diameter(h.rod_diameter);
+  hydraulic.dead_volume(h.dead_volume);
+  hydraulic.bulk_modulus(h.bulk_modulus);
+  hydraulic.supply_pressure(h.supply_pressure);
+  hydraulic.tank_pressure(h.tank_pressure);
+  hydraulic.valve_gain(h.valve_coefficient());
+  hydraulic.spool_time_constant(h.spool_time_constant);
+  hydraulic.position_gain(h.position_gain);
+  hydraulic.feedforward_gain(h.feedforward_gain);
+  hydraulic.viscous_friction(h.viscous_friction);
+  hydraulic.coulomb_friction(h.coulomb_friction);
+  d.hydraulic(hydraulic);
+  d.command_timeout(command_timeout);
+  return d;
+}
+
+Mechanism mechanism_from(const tt::RigDescription& d) {
+  Mechanism m;
+  m.d = d.platform_node_radius();
+  m.D = d.base_node_radius();
+  m.k = d.spring_stiffness();
+  m.spring_damping = d.spring_damping();
+  m.cable_tension_min = d.cable_tension_min();
+  const tt::RigActuatorLimits& limits = d.actuator_limits();
+  m.actuator.length_min = limits.length_min();
+  m.actuator.length_max = limits.length_max();
+  m.actuator.force_min = limits.force_min();
+  m.actuator.force_max = limits.force_max();
+  m.actuator.speed_max = limits.speed_max();
+  m.actuator.acceleration_max = limits.acceleration_max();
+  m.platform.mass = d.platform_mass();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.platform.inertia_body(r, c) = d.platform_inertia_body()[static_cast<std::size_t>(3 * r + c)];
+  validate(m);
+  return m;
+}
+
+dynamics::Model dynamics_model_from(const tt::RigDescription& d) {
+  dynamics::Model model;
+  model.mechanism = mechanism_from(d);
+  model.payload_mass = d.payload_mass();
+  model.gravity = d.gravity_base()[2] != 0.0;
+  model.gravity_acceleration = model.gravity ? -d.gravity_base()[2] : 9.81;
+  model.actuator.model = from_msg(d.actuator_model());
+  model.actuator.servo.k_a = d.servo().stiffness();
+  model.actuator.servo.c_a = d.servo().damping();
+  dynamics::HydraulicParams& h = model.actuator.hydraulic;
+  const tt::HydraulicParameters& p = d.hydraulic();
+  h.bore_diameter = p.bore_diameter();
+  h.rod_diameter = p.rod_diameter();
+  h.dead_volume = p.dead_volume();
+  h.bulk_modulus = p.bulk_modulus();
+  h.supply_pressure = p.supply_pressure();
+  h.tank_pressure = p.tank_pressure();
+  h.spool_time_constant = p.spool_time_constant();
+  h.position_gain = p.position_gain();
+  h.feedforward_gain = p.feedforward_gain();
+  h.viscous_friction = p.viscous_friction();
+  h.coulomb_friction = p.coulomb_friction();
+  // The message carries the valve coefficient; the model is parametrised by the no-load speed it implies.
+  const double K_v_unit = dynamics::HydraulicParams{h}.valve_coefficient() / h.no_load_speed;
+  if (K_v_unit > 0 && p.valve_gain() > 0) h.no_load_speed = p.valve_gain() / K_v_unit;
+  dynamics::validate(model);
+  return model;
+}
+
+feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& d, double payload_mass) {
+  feedforward::FeedForwardModel model;
+  model.mechanism = mechanism_from(d);
+  model.gravity = d.gravity_base()[2] != 0.0;
+  model.gravity_acceleration = model.gravity ? -d.gravity_base()[2] : 9.81;
+  model.payload_mass = d.payload_mass() + payload_mass;
+  switch (d.actuator_model()) {
+    case tt::ACTUATOR_MODEL_SERVO:
+      model.actuator = feedforward::ActuatorKind::servo;
+      model.actuator_stiffness = d.servo().stiffness();
+      model.actuator_damping = d.servo().damping();
+      break;
+    case tt::ACTUATOR_MODEL_RIGID:
+    case tt::ACTUATOR_MODEL_HYDRAULIC:
+      model.actuator = feedforward::ActuatorKind::rigid;
+      break;
+  }
+  feedforward::validate(model);
+  return model;
+}
+
+}  // namespace tt::convert

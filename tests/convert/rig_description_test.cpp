@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tt/convert/rig_description.hpp"
+#include "tt/msgs/RigDescriptionPubSubTypes.h"
+
+namespace tt::convert {
+namespace {
+
+dynamics::Model unusual_model() {
+  dynamics::Model model;
+  model.mechanism.d = 0.25;
+  model.mechanism.D = 0.55;
+  model.mechanism.k = 140.0;
+  model.mechanism.spring_damping = 0.8;
+  model.mechanism.actuator.length_min = 0.45;
+  model.mechanism.actuator.length_max = 1.3;
+  model.mechanism.actuator.speed_max = 2.2;
+  model.mechanism.platform.mass = 3.0;
+  model.mechanism.platform.inertia_body = Eigen::Vector3d(0.02, 0.021, 0.04).asDiagonal();
+  model.payload_mass = 0.7;
+  model.gravity = true;
+  model.actuator.model = dynamics::ActuatorModel::hydraulic;
+  model.actuator.servo.k_a = 2e5;
+  model.actuator.servo.c_a = 900;
+  model.actuator.hydraulic.no_load_speed = 2.4;
+  model.actuator.hydraulic.position_gain = 55.0;
+  return model;
+}
+
+// The description travels as CDR: convert, serialise, deserialise, convert back.
+tt::RigDescription through_the_wire(const tt::RigDescription& description) {
+  tt::RigDescriptionPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<tt::RigDescription*>(&description))());
+  EXPECT_TRUE(type.serialize(const_cast<tt::RigDescription*>(&description), &payload));
+  tt::RigDescription received;
+  EXPECT_TRUE(type.deserialize(&payload, &received));
+  return received;
+}
+
+TEST(RigDescription, ModelSurvivesDescriptionAndWire) {
+  const dynamics::Model model = unusual_model();
+  const dynamics::Model back =
+      dynamics_model_from(through_the_wire(describe_rig(model, Backend::twin, "9.9.9", 0.25)));
+  EXPECT_EQ(back.mechanism.d, model.mechanism.d);
+  EXPECT_EQ(back.mechanism.D, model.mechanism.D);
+  EXPECT_EQ(back.mechanism.k, model.mechanism.k);
+  EXPECT_EQ(back.mechanism.spring_damping, model.mechanism.spring_damping);
+  EXPECT_EQ(back.mechanism.actuator.length_max, model.mechanism.actuator.length_max);
+  EXPECT_EQ(back.mechanism.actuator.speed_max, model.mechanism.actuator.speed_max);
+  EXPECT_EQ(back.mechanism.platform.mass, model.mechanism.platform.mass);
+  EXPECT_TRUE(back.mechanism.platform.inertia_body.isApprox(model.mechanism.platform.inertia_body, 0.0));
+  EXPECT_EQ(back.payload_mass, model.payload_mass);
+  EXPECT_EQ(back.gravity, model.gravity);
+  EXPECT_DOUBLE_EQ(back.gravity_acceleration, model.gravity_acceleration);
+  EXPECT_EQ(back.actuator.model, model.actuator.model);
+  EXPECT_EQ(back.actuator.servo.k_a, model.actuator.servo.k_a);
+  EXPECT_EQ(back.actuator.hydraulic.position_gain, model.actuator.hydraulic.position_gain);
+  // The wire carries the valve coefficient; the no-load speed it implies is recovered.
+  EXPECT_NEAR(back.actuator.hydraulic.no_load_speed, model.actuator.hydraulic.no_load_speed, 1e-12);
+}
+
+TEST(RigDescription, FeedForwardCompensatesTheServoItIsTold) {
+  dynamics::Model model = unusual_model();
+  model.actuator.model = dynamics::ActuatorModel::servo;
+  const auto ff = feedforward_model_from(describe_rig(model, Backend::hardware, "1", 0.2), 0.3);
+  EXPECT_EQ(ff.actuator, feedforward::ActuatorKind::servo);
+  EXPECT_EQ(ff.actuator_stiffness, 2e5);
+  EXPECT_EQ(ff.actuator_damping, 900);
+  EXPECT_TRUE(ff.gravity);
+  EXPECT_DOUBLE_EQ(ff.payload_mass, 0.7 + 0.3);
+}
+
+TEST(RigDescription, InconsistentDescriptionIsRefusedNamingTheField) {
+  tt::RigDescription d = describe_rig(unusual_model(), Backend::twin, "1", 0.2);
+  d.platform_mass(std::nan(""));
+  try {
+    (void)mechanism_from(d);
+    FAIL() << "a NaN mass was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mass"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tt::convert
