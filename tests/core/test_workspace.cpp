@@ -90,6 +90,13 @@ TEST(Workspace, NearTheBasePlaneIsSingular) {
   EXPECT_TRUE(has(v, "singular")) << list(v);
 }
 
+TEST(Workspace, MirrorPoseBelowTheBaseIsNamed) {
+  const Mechanism m = paper_mechanism();
+  const WorkspaceVerdict v = check_workspace(m, Vec3(0.05, 0.0, -0.4));
+  EXPECT_TRUE(has(v, "below_base")) << list(v);
+  EXPECT_FALSE(has(check_workspace(m, Vec3(0.05, 0.0, 0.4)), "below_base"));
+}
+
 TEST(Workspace, UnstableAndUnconvergedEquilibriaAreNamed) {
   const Mechanism m = paper_mechanism();
   StaticsResult s = unloaded_statics(m, Vec3(0, 0, 0.4));

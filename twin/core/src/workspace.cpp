@@ -23,6 +23,8 @@ WorkspaceVerdict check_equilibrium(const Mechanism& mechanism, const StaticsResu
     out.condition_number = std::numeric_limits<double>::infinity();
     return out;
   }
+  // The mirror equilibria below the base plane solve the same equations but are not poses of the rig.
+  if (!(statics.pose.r_world.z() > 0.0)) out.violations.emplace_back("below_base");
   const ActuatorLimits& lim = mechanism.actuator;
   const Loading& loading = statics.loading;
   for (int i = 0; i < 3; ++i) {

@@ -21,7 +21,8 @@ struct WorkspaceVerdict {
                                                const Wrench& load = {});
 
 /// The same checks on an equilibrium already computed (e.g. by forward_statics). Violation names, in this
-/// order: "no_equilibrium" (statics did not converge: nothing else is checked), "stroke_min[i]",
+/// order: "no_equilibrium" (statics did not converge: nothing else is checked), "below_base" (r_z <= 0, a
+/// mirror solution), "stroke_min[i]",
 /// "stroke_max[i]", "force_min[i]" (f_i below actuator.force_min, or f_i <= 0: the strut would pull),
 /// "force_max[i]", "cable_slack[i]" (T_i <= cable_tension_min, or T_i <= 0), "unstable", "singular"
 /// (condition number of dl/dr above condition_number_max).
