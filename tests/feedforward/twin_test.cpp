@@ -1,0 +1,109 @@
+// The feed-forward drives the project's own CVODE twin (tt::dynamics, servo model): a third implementation of
+// the platform dynamics, integrated with BDF at tight tolerances, must stay on the path too.
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tt/dynamics/simulator.hpp"
+#include "tt/feedforward/feedforward.hpp"
+#include "tt/feedforward/periodic.hpp"
+
+namespace tt::feedforward {
+namespace {
+
+std::string sci(double x) {
+  std::ostringstream out;
+  out << std::scientific << x;
+  return out.str();
+}
+
+/// The feed-forward as a function of any time (CVODE asks for times out of order, also backwards while it
+/// retries a step): orientation states stored on a fine grid, each query integrated from the grid point below.
+class DenseFeedForward {
+ public:
+  DenseFeedForward(FeedForwardModel model, CentroidPath path, const OrientationState& start, double t_end)
+      : model_(std::move(model)), path_(std::move(path)), t0_(start.time) {
+    OrientationState s = start;
+    grid_.push_back(s);
+    while (s.time < t_end) {
+      s = advance_along(model_, s, path_, s.time + kGrid, kGrid);
+      grid_.push_back(s);
+    }
+  }
+
+  [[nodiscard]] Evaluation at(double t) const {
+    const double u = std::max(0.0, (t - t0_) / kGrid);
+    const auto i = std::min(static_cast<std::size_t>(u), grid_.size() - 1);
+    const OrientationState s = advance_along(model_, grid_[i], path_, std::max(t, grid_[i].time), kGrid);
+    return evaluate(model_, s, path_(s.time));
+  }
+
+ private:
+  static constexpr double kGrid = 1e-4;  // [s]
+  FeedForwardModel model_;
+  CentroidPath path_;
+  double t0_;
+  std::vector<OrientationState> grid_;
+};
+
+double track_with_cvode_twin(const CentroidPath& path) {
+  const FeedForwardModel ff_model = paper_servo_model();
+  const PeriodicResult periodic = find_periodic_orientation(ff_model, path, 0.0, 1.0, OrientationState{});
+  EXPECT_TRUE(periodic.converged);
+  const auto dense = std::make_shared<DenseFeedForward>(ff_model, path, periodic.state, 3.1);
+
+  dynamics::Model twin;
+  twin.mechanism = ff_model.mechanism;
+  twin.actuator.model = dynamics::ActuatorModel::servo;
+  twin.actuator.servo.k_a = ff_model.actuator_stiffness;
+  twin.actuator.servo.c_a = ff_model.actuator_damping;
+  twin.integrator.relative_tolerance = 1e-11;
+  twin.integrator.absolute_tolerance_position = 1e-13;
+  twin.integrator.absolute_tolerance_velocity = 1e-11;
+
+  dynamics::State initial;
+  const PathPoint p0 = path(0.0);
+  initial.t = 0.0;
+  initial.r_world = p0.centroid.position;
+  initial.v_world = p0.centroid.velocity;
+  initial.q_world_platform = periodic.state.q_world_platform;
+  initial.omega_body = periodic.state.omega_platform;
+
+  const auto command = [dense](double t) {
+    const Evaluation e = dense->at(t);
+    dynamics::CommandSample c;
+    c.length = e.length_commanded;
+    c.rate = e.length_commanded_rate;
+    return c;
+  };
+  dynamics::Simulator sim(twin, initial, dynamics::CommandSchedule::function(command));
+  double max_error = 0.0;
+  for (int i = 1; i <= 300; ++i) {
+    const double t = 0.01 * i;
+    const dynamics::AdvanceResult r = sim.advance_to(t);
+    EXPECT_TRUE(r.ok()) << r.message;
+    if (!r.ok()) break;
+    if (t >= 1.0) max_error = std::max(max_error, (sim.state().r_world - path(t).centroid.position).norm());
+  }
+  return max_error;
+}
+
+TEST(FeedForwardOnCvodeTwin, ExactFeedForwardKeepsServoTwinOnEq31) {
+  const double err = track_with_cvode_twin(paper_eq31_path());
+  RecordProperty("max_error_m", sci(err));
+  EXPECT_LT(err, 1e-6);
+}
+
+TEST(FeedForwardOnCvodeTwin, ExactFeedForwardKeepsServoTwinOnEq32) {
+  const double err = track_with_cvode_twin(paper_eq32_path());
+  RecordProperty("max_error_m", sci(err));
+  EXPECT_LT(err, 1e-6);
+}
+
+}  // namespace
+}  // namespace tt::feedforward
