@@ -1,0 +1,53 @@
+// What the IK service pays per setpoint (500 Hz budget: 2 ms) and what the periodic search costs once per goal.
+
+#include <benchmark/benchmark.h>
+
+#include "tt/feedforward/feedforward.hpp"
+#include "tt/feedforward/periodic.hpp"
+
+namespace {
+
+using namespace tt::feedforward;
+
+void BM_Evaluate(benchmark::State& st) {
+  const FeedForwardModel model = paper_servo_model();
+  const CentroidPath path = paper_eq31_path();
+  const OrientationState s = advance_along(model, OrientationState{}, path, 0.3);
+  const PathPoint p = path(s.time);
+  for (auto _ : st) benchmark::DoNotOptimize(evaluate(model, s, p));
+}
+BENCHMARK(BM_Evaluate);
+
+// One 2 ms setpoint interval: quintic segment, RK4 (max_step 0.5 ms -> 4 steps), evaluation at its end.
+void BM_StepPerSetpoint(benchmark::State& st) {
+  const FeedForwardModel model = paper_servo_model();
+  const CentroidPath path = paper_eq31_path();
+  OrientationState s{};
+  PathPoint from = path(0.0);
+  for (auto _ : st) {
+    const PathPoint to = path(from.time + 2e-3);
+    const StepResult r = step(model, s, from, to);
+    benchmark::DoNotOptimize(r);
+    s = r.state;
+    from = to;
+  }
+}
+BENCHMARK(BM_StepPerSetpoint);
+
+void BM_QuasiStaticUnloaded(benchmark::State& st) {
+  const FeedForwardModel model = paper_servo_model();
+  const PathPoint p = paper_eq31_path()(0.1);
+  for (auto _ : st) benchmark::DoNotOptimize(quasi_static(model, p));
+}
+BENCHMARK(BM_QuasiStaticUnloaded);
+
+void BM_PeriodicSearchEq31(benchmark::State& st) {
+  const FeedForwardModel model = paper_servo_model();
+  const CentroidPath path = paper_eq31_path();
+  for (auto _ : st) benchmark::DoNotOptimize(find_periodic_orientation(model, path, 0.0, 1.0, OrientationState{}));
+}
+BENCHMARK(BM_PeriodicSearchEq31)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
