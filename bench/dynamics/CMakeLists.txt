@@ -1,1 +1,4 @@
-# filled in by its owner
+# Benchmarks and measuring programs of the dynamic twin; never run by ctest.
+add_executable(tt-hydraulic-step hydraulic_step.cpp)
+target_link_libraries(tt-hydraulic-step PRIVATE tt::dynamics)
+tt_warnings(tt-hydraulic-step)

@@ -15,3 +15,8 @@ target_link_libraries(tt_dynamics_modes_test PRIVATE tt::dynamics nlohmann_json:
 target_compile_definitions(tt_dynamics_modes_test PRIVATE TT_REFDATA_DIR="${TT_REFDATA_DIR}")
 tt_warnings(tt_dynamics_modes_test)
 gtest_discover_tests(tt_dynamics_modes_test PROPERTIES LABELS unit)
+
+add_executable(tt_dynamics_hydraulic_test hydraulic_test.cpp)
+target_link_libraries(tt_dynamics_hydraulic_test PRIVATE tt::dynamics GTest::gtest_main)
+tt_warnings(tt_dynamics_hydraulic_test)
+gtest_discover_tests(tt_dynamics_hydraulic_test PROPERTIES LABELS unit)
