@@ -20,3 +20,10 @@ add_executable(tt_dynamics_hydraulic_test hydraulic_test.cpp)
 target_link_libraries(tt_dynamics_hydraulic_test PRIVATE tt::dynamics GTest::gtest_main)
 tt_warnings(tt_dynamics_hydraulic_test)
 gtest_discover_tests(tt_dynamics_hydraulic_test PROPERTIES LABELS unit)
+
+# The CLI contract of tt-twin --offline, against an independent integration in the test itself.
+add_executable(tt_twin_offline_test offline_cli_test.cpp)
+target_link_libraries(tt_twin_offline_test PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest)
+tt_warnings(tt_twin_offline_test)
+add_test(NAME tt_twin_offline_cli COMMAND tt_twin_offline_test $<TARGET_FILE:tt-twin>)
+set_tests_properties(tt_twin_offline_cli PROPERTIES LABELS unit)
