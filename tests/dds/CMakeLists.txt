@@ -1,5 +1,5 @@
 # tt::dds tests. Unit (no network): options, clocks, wait loop. DDS (label dds, each test its own domain id,
-# 41..47): in-process QoS checks against the `local` profile and two-process exchanges of every topic type.
+# 41..49): in-process QoS checks against the `local` profile and two-process exchanges of every topic type.
 set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
 
 add_executable(tt_dds_unit_test unit_test.cpp)
@@ -18,7 +18,7 @@ target_compile_definitions(tt_dds_profile_test PRIVATE "TT_LOCAL_PROFILE=\"${TT_
 tt_warnings(tt_dds_profile_test)
 
 add_executable(tt_dds_process_test process_test.cpp)
-target_link_libraries(tt_dds_process_test PRIVATE GTest::gtest_main)
+target_link_libraries(tt_dds_process_test PRIVATE tt::dds GTest::gtest_main)
 target_compile_definitions(tt_dds_process_test PRIVATE
   "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
   "TT_DDS_TEST_PEER=\"$<TARGET_FILE:tt_dds_test_peer>\"")

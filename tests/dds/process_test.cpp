@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
@@ -16,6 +17,12 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "tt/dds/endpoint.hpp"
+#include "tt/dds/participant.hpp"
+#include "tt/dds/wait_loop.hpp"
+#include "tt/msgs/HealthPubSubTypes.h"
+#include "tt/msgs/topics.hpp"
 
 extern char** environ;
 
@@ -187,6 +194,69 @@ TEST(DdsStartup, BadProfileOrDomainExitsWithStatusOneNotACrash) {
   EXPECT_TRUE(exited_with(wrong.wait(15s), 1));
   Child domain{{TT_DDS_TEST_PEER, "idle", "--domain", "999"}};
   EXPECT_TRUE(exited_with(domain.wait(15s), 1));
+}
+
+// Watches tt/health of the other processes from this one.
+class HealthWatcher {
+ public:
+  explicit HealthWatcher(int domain)
+      : participant_{options(domain), "tt-test-health-watcher"},
+        reader_{participant_, std::string{tt::topics::kHealth}} {
+    loop_.on_data(reader_, [this] {
+      reader_.take_all([this](const tt::Health& h, const auto&) {
+        if (h.process_name() == "tt-test-idle") last_ = h;
+      });
+    });
+    loop_.on_status(reader_, eprosima::fastdds::dds::StatusMask::liveliness_changed(),
+                    [this](eprosima::fastdds::dds::StatusMask) { alive_ = reader_.liveliness().alive_count; });
+  }
+  bool run_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+    return loop_.run_until(done, timeout);
+  }
+  const std::optional<tt::Health>& last() const { return last_; }
+  int alive() const { return alive_; }
+
+ private:
+  static tt::dds::DdsOptions options(int domain) {
+    tt::dds::DdsOptions o;
+    o.profile_file = TT_LOCAL_PROFILE;
+    o.domain_id = domain;
+    return o;
+  }
+  tt::dds::Participant participant_;
+  tt::dds::Reader<tt::HealthPubSubType> reader_;
+  tt::dds::WaitLoop loop_;
+  std::optional<tt::Health> last_;
+  int alive_{0};
+};
+
+TEST(DdsHealth, RunningProcessReportsAliveAndItsLastSampleSaysStopping) {
+  constexpr int kDomain = 48;
+  HealthWatcher watcher{kDomain};
+  Child idle{peer("idle", kDomain)};
+  ASSERT_TRUE(watcher.run_until(
+      [&] { return watcher.last() && watcher.last()->mode() == tt::PROCESS_MODE_RUNNING; }, 20s));
+  EXPECT_TRUE(watcher.last()->alive());
+  EXPECT_GE(watcher.last()->header().seq(), 1U);
+  idle.signal(SIGTERM);
+  ASSERT_TRUE(watcher.run_until([&] { return !watcher.last()->alive(); }, 10s));
+  EXPECT_EQ(watcher.last()->mode(), tt::PROCESS_MODE_STOPPING);
+  EXPECT_TRUE(exited_with(idle.wait(5s), 0));
+}
+
+TEST(DdsHealth, KilledProcessIsNoticedThroughLiveliness) {
+  // SIGKILL: no goodbye sample; only the liveliness QoS (lease 1 s) tells the watcher the peer is gone.
+  constexpr int kDomain = 49;
+  HealthWatcher watcher{kDomain};
+  Child idle{peer("idle", kDomain)};
+  ASSERT_TRUE(watcher.run_until([&] { return watcher.alive() == 1 && watcher.last(); }, 20s));
+  idle.signal(SIGKILL);
+  idle.wait(5s);
+  const auto killed = Clock::now();
+  ASSERT_TRUE(watcher.run_until([&] { return watcher.alive() == 0; }, 10s));
+  const auto noticed = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - killed);
+  EXPECT_LT(noticed.count(), 4000) << "noticed after " << noticed.count() << " ms";
+  EXPECT_TRUE(watcher.last() && watcher.last()->alive());  // its last word was still "alive"
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -176,8 +178,12 @@ template <class T> void collect_differences(const T& a, const T& b, const std::s
                     std::to_string(static_cast<std::uint32_t>(b)));
     }
   } else {
-    // Exact comparison on purpose: CDR carries IEEE doubles bit for bit.
-    if (a != b) out.push_back(name + ": " + std::to_string(a) + " != " + std::to_string(b));
+    // Exact comparison on purpose: CDR carries IEEE doubles bit for bit; printed with every digit.
+    if (a != b) {
+      std::ostringstream text;
+      text << std::setprecision(17) << name << ": " << +a << " != " << +b;
+      out.push_back(text.str());
+    }
   }
 }
 
