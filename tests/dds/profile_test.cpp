@@ -136,6 +136,21 @@ TEST_F(LocalProfile, WriterStampsSeqAndWriterIdAndAReaderGetsTheSample) {
   EXPECT_EQ(writer.last_seq(), 2U);
 }
 
+TEST_F(LocalProfile, ReaderDestroyedBeforeItsLoopDetachesItself) {
+  tt::dds::WaitLoop loop;
+  int calls = 0;
+  {
+    tt::dds::Reader<tt::RigStatePubSubType> reader{participant_, std::string{tt::topics::kRigState}};
+    loop.on_data(reader, [&] { ++calls; });
+  }
+  tt::dds::Writer<tt::RigStatePubSubType> writer{participant_, std::string{tt::topics::kRigState}};
+  auto sample = tt::test::make_sample<tt::RigState>(1);
+  writer.write(sample);
+  // Nothing left to wake the loop for; it must neither crash nor call the dead reader's callback.
+  EXPECT_FALSE(loop.run_until([&] { return calls > 0; }, std::chrono::milliseconds{200}));
+  EXPECT_EQ(calls, 0);
+}
+
 TEST(ProfileErrors, UnknownParticipantProfileIsNamed) {
   auto options = local_options();
   options.profile = "no_such_profile";

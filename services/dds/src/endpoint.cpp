@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tt/dds/shutdown.hpp"
+#include "tt/dds/wait_loop.hpp"
 
 namespace tt::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -108,10 +109,16 @@ ReaderBase::ReaderBase(ReaderBase&& other) noexcept
     : entities_{std::move(other.entities_)},
       topic_name_{std::move(other.topic_name_)},
       reader_{std::exchange(other.reader_, nullptr)},
+      loops_{std::move(other.loops_)},
       deadline_missed_{other.deadline_missed_},
-      liveliness_{other.liveliness_} {}
+      liveliness_{other.liveliness_} {
+  other.loops_.clear();
+  for (WaitLoop* loop : loops_) loop->repoint(other, *this);
+}
 
 ReaderBase::~ReaderBase() {
+  // Copy: forget() does not touch loops_, but keep the iteration independent of it anyway.
+  for (WaitLoop* loop : std::vector<WaitLoop*>{loops_}) loop->forget(*this);
   if (reader_ == nullptr) return;
   std::lock_guard lock{entities_->mutex};
   if (entities_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK) {

@@ -33,8 +33,24 @@ WaitLoop::WaitLoop(ShutdownSignal& shutdown) : shutdown_{shutdown} {
 
 WaitLoop::~WaitLoop() {
   shutdown_.remove(shutdown_callback_);
-  for (auto& entry : readers_) wait_set_.detach_condition(entry.reader->status_condition());
+  for (auto& entry : readers_) {
+    wait_set_.detach_condition(entry.reader->status_condition());
+    std::erase(entry.reader->loops_, this);
+  }
   wait_set_.detach_condition(guard_);
+}
+
+void WaitLoop::forget(ReaderBase& reader) noexcept {
+  auto it = std::find_if(readers_.begin(), readers_.end(), [&](const ReaderEntry& e) { return e.reader == &reader; });
+  if (it == readers_.end()) return;
+  wait_set_.detach_condition(reader.status_condition());
+  readers_.erase(it);
+}
+
+void WaitLoop::repoint(ReaderBase& from, ReaderBase& to) noexcept {
+  for (auto& entry : readers_) {
+    if (entry.reader == &from) entry.reader = &to;
+  }
 }
 
 WaitLoop::ReaderEntry& WaitLoop::entry_for(ReaderBase& reader) {
@@ -44,6 +60,7 @@ WaitLoop::ReaderEntry& WaitLoop::entry_for(ReaderBase& reader) {
     throw DdsError("dds: could not attach the reader of '" + reader.topic_name() + "' to the wait loop");
   }
   readers_.push_back(ReaderEntry{&reader, fdds::StatusMask::none(), {}, {}});
+  reader.loops_.push_back(this);
   return readers_.back();
 }
 
@@ -80,18 +97,22 @@ void WaitLoop::spin_once(SteadyClock::time_point wake_by) {
   wait_set_.wait(active, to_duration(std::max(timeout, SteadyClock::duration::zero())));
   if (stopped()) return;
 
-  for (ReaderEntry& entry : readers_) {
+  for (std::size_t i = 0; i < readers_.size(); ++i) {
+    ReaderEntry& entry = readers_[i];
     fdds::StatusCondition& condition = entry.reader->status_condition();
     if (std::find(active.begin(), active.end(), &condition) == active.end()) continue;
     const fdds::StatusMask changed = entry.reader->native().get_status_changes();
     const fdds::StatusMask status_changed =
         mask_of(changed & entry.status_mask & ~fdds::StatusMask::data_available());
+    ReaderBase* const reader = entry.reader;
     if (entry.on_status && status_changed.any()) {
-      entry.reader->refresh_statuses(status_changed);
+      reader->refresh_statuses(status_changed);
       entry.on_status(status_changed);
+      // The callback may have destroyed a reader (which detaches itself); then `entry` is stale.
+      if (i >= readers_.size() || readers_[i].reader != reader) continue;
     }
     // Called whenever the condition fired: taking from an empty reader is cheap, missing data is not.
-    if (entry.on_data) entry.on_data();
+    if (readers_[i].on_data) readers_[i].on_data();
     if (stopped()) return;
   }
 

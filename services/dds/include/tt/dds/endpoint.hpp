@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
@@ -27,6 +28,8 @@
 #include "tt/dds/participant.hpp"
 
 namespace tt::dds {
+
+class WaitLoop;
 
 /// The untyped part of a writer.
 class WriterBase {
@@ -95,7 +98,8 @@ class ReaderBase {
   ReaderBase& operator=(const ReaderBase&) = delete;
   ReaderBase(ReaderBase&& other) noexcept;
   ReaderBase& operator=(ReaderBase&&) = delete;
-  /// Deletes the DataReader.
+  /// Detaches from every WaitLoop it is attached to, then deletes the DataReader. Not while such a loop runs
+  /// on another thread.
   ~ReaderBase();
 
   [[nodiscard]] const std::string& topic_name() const noexcept { return topic_name_; }
@@ -128,6 +132,8 @@ class ReaderBase {
   std::shared_ptr<detail::ParticipantEntities> entities_;
   std::string topic_name_;
   eprosima::fastdds::dds::DataReader* reader_{nullptr};
+  std::vector<WaitLoop*> loops_;  // loops this reader is attached to; they are told when it goes away
+  friend class WaitLoop;
   eprosima::fastdds::dds::RequestedDeadlineMissedStatus deadline_missed_{};
   eprosima::fastdds::dds::LivelinessChangedStatus liveliness_{};
 };

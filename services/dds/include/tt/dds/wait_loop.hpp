@@ -27,8 +27,8 @@ class WaitLoop {
   WaitLoop& operator=(const WaitLoop&) = delete;
   ~WaitLoop();
 
-  /// fn runs whenever `reader` has data; it should take everything (Reader::take_all). The reader must outlive
-  /// the loop's run().
+  /// fn runs whenever `reader` has data; it should take everything (Reader::take_all). A reader destroyed
+  /// before the loop detaches itself (not while run() executes on another thread).
   void on_data(ReaderBase& reader, std::function<void()> fn);
   /// fn(changed) runs when one of the statuses in `mask` of `reader` changes (e.g.
   /// StatusMask::requested_deadline_missed() | StatusMask::liveliness_changed()); the reader's deadline_missed()
@@ -64,6 +64,9 @@ class WaitLoop {
     std::chrono::steady_clock::time_point next;
   };
   ReaderEntry& entry_for(ReaderBase& reader);
+  friend class ReaderBase;
+  void forget(ReaderBase& reader) noexcept;                        // reader is going away
+  void repoint(ReaderBase& from, ReaderBase& to) noexcept;         // reader was moved
   void spin_once(std::chrono::steady_clock::time_point wake_by);
 
   ShutdownSignal& shutdown_;
