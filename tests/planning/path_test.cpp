@@ -96,12 +96,14 @@ TEST(Path, StopBringsAMovingCentroidToRestSmoothly) {
 }
 
 TEST(Path, WaypointsVisitEachPointAndDwell) {
-  const std::vector<Vec3> points{{0.1, 0, 0.5}, {0.1, 0, 0.4}, {-0.1, 0.1, 0.5}};
-  const Path path = plan_waypoints({0, 0, 0.5}, points, 0.5, MotionLimits{});
+  const std::vector<Waypoint> points{{{0.1, 0, 0.5}, 0.0, 0.5}, {{0.1, 0, 0.4}, 1.5, 0.5}, {{-0.1, 0.1, 0.5}, 0.0, 0.5}};
+  const Path path = plan_waypoints({0, 0, 0.5}, points, MotionLimits{});
   ASSERT_EQ(path.segments().size(), 6u);
+  EXPECT_DOUBLE_EQ(path.segments()[2].duration, 1.5);  // the duration asked for is kept
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Segment& dwell = path.segments()[2 * i + 1];
-    EXPECT_LT((path.sample(dwell.t_begin + 0.25).position - points[i]).norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(dwell.duration, 0.5);
+    EXPECT_LT((path.sample(dwell.t_begin + 0.25).position - points[i].position).norm(), 1e-12);
     EXPECT_LT(path.sample(dwell.t_begin + 0.25).velocity.norm(), 1e-12);
   }
 }

@@ -2,7 +2,8 @@
 add_library(tt_planning
   src/path.cpp
   src/goal_paths.cpp
-  src/path_check.cpp)
+  src/path_check.cpp
+  src/goal_runner.cpp)
 add_library(tt::planning ALIAS tt_planning)
 target_include_directories(tt_planning PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

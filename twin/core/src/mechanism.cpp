@@ -61,7 +61,7 @@ Mechanism paper_mechanism() {
                               .length_max = 1.20,
                               .force_min = 1.0,
                               .force_max = 2000.0,
-                              .speed_max = 1.5,
+                              .speed_max = 2.0,
                               .acceleration_max = 30.0};
   m.platform.mass = 2.0;
   const double md2 = m.platform.mass * m.d * m.d;

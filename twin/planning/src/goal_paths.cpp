@@ -87,14 +87,13 @@ Path plan_move_to(const Vec3& r_start, const Vec3& r_goal, double duration, cons
   return path;
 }
 
-Path plan_waypoints(const Vec3& r_start, const std::vector<Vec3>& waypoints, double dwell,
-                    const MotionLimits& limits) {
+Path plan_waypoints(const Vec3& r_start, const std::vector<Waypoint>& waypoints, const MotionLimits& limits) {
   Path path;
   Vec3 from = r_start;
-  for (const Vec3& to : waypoints) {
-    append_move(path, from, to, 0.0, limits, true);
-    if (dwell > 0) append_move(path, to, to, dwell, limits, true);
-    from = to;
+  for (const Waypoint& w : waypoints) {
+    append_move(path, from, w.position, w.segment_duration, limits, true);
+    if (w.dwell > 0) append_move(path, w.position, w.position, w.dwell, limits, true);
+    from = w.position;
   }
   return path;
 }

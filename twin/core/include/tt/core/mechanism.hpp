@@ -17,7 +17,7 @@ struct ActuatorLimits {
   double length_max{1.20};       ///< longest stroke position [m]
   double force_min{1.0};         ///< least compressive force allowed [N]; > 0 means "must push"
   double force_max{2000.0};      ///< largest compressive force [N]
-  double speed_max{1.5};         ///< |dl/dt| limit [m/s]
+  double speed_max{2.0};         ///< |dl/dt| limit [m/s]
   double acceleration_max{30.0}; ///< |d2l/dt2| limit [m/s^2]
 };
 

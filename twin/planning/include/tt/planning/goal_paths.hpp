@@ -37,8 +37,15 @@ struct PeriodicGoal {
 [[nodiscard]] Path plan_move_to(const Vec3& r_start, const Vec3& r_goal, double duration,
                                 const MotionLimits& limits);
 
-/// Minimum-jerk segments through waypoints (pick and place), dwelling `dwell` seconds at each.
-[[nodiscard]] Path plan_waypoints(const Vec3& r_start, const std::vector<Vec3>& waypoints, double dwell,
+/// One point of a pick-and-place sequence.
+struct Waypoint {
+  Vec3 position{Vec3::Zero()};  ///< centroid, base frame [m]
+  double segment_duration{0.0}; ///< time to reach it from the previous point [s]; 0: as fast as the limits allow
+  double dwell{0.0};            ///< time to stay there before the next segment [s]
+};
+
+/// Minimum-jerk segments through waypoints (pick and place), dwelling at each as asked.
+[[nodiscard]] Path plan_waypoints(const Vec3& r_start, const std::vector<Waypoint>& waypoints,
                                   const MotionLimits& limits);
 
 /// Hold the centroid where it is for `duration` seconds.
