@@ -42,7 +42,7 @@ deployment "$work/int.json" '{"name": "trap", "executable": "sh", "args": ["-c",
 sed -i 's/"executable": "sleep", "args": \["30"\]/"executable": "sh", "args": ["-c", "trap \\"exit 0\\" TERM; while true; do sleep 0.05; done"]/' "$work/int.json"
 timeout 20 "$launch" "$work/int.json" > "$work/int.out" 2>&1 & pid=$!
 # Signal only once the children run (a loaded machine may take a while to start them).
-for _ in $(seq 200); do grep -q "^\[trap\] ready$" "$work/int.out" && break; sleep 0.05; done
+for _ in $(seq 200); do grep -qs "^\[trap\] ready$" "$work/int.out" && break; sleep 0.05; done
 kill -INT $pid; wait $pid; rc=$?
 check "Ctrl-C stops everything with status 0" '[ $rc -eq 0 ]'
 check "children saw the stop" 'grep -q "^\[trap\] bye$" "$work/int.out"'
