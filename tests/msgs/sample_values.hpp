@@ -72,7 +72,7 @@ template <class F> void for_each_field(const tt::GoalStatus*, F&& f) {
 }
 template <class F> void for_each_field(const tt::Setpoint*, F&& f) {
   TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(position_base); TT_FIELD(velocity_base);
-  TT_FIELD(acceleration_base); TT_FIELD(payload_mass);
+  TT_FIELD(acceleration_base); TT_FIELD(payload_mass); TT_FIELD(scored);
 }
 template <class F> void for_each_field(const tt::ActuatorCommand*, F&& f) {
   TT_FIELD(header); TT_FIELD(length_commanded); TT_FIELD(length_rate_commanded); TT_FIELD(force_feedforward);
