@@ -25,14 +25,9 @@ target_compile_definitions(tt_dds_process_test PRIVATE
 add_dependencies(tt_dds_process_test tt_dds_test_peer)
 tt_warnings(tt_dds_process_test)
 
-# Shared-memory files (/dev/shm/fastrtps_*) that a killed participant could not remove are cleaned after the
-# DDS tests; `fastdds shm clean` removes only segments no live process uses.
-find_program(TT_FASTDDS_CLI fastdds DOC "Fast DDS CLI (fastdds-tools)")
-if(TT_FASTDDS_CLI)
-  add_test(NAME dds_shm_clean COMMAND "${TT_FASTDDS_CLI}" shm clean)
-else()
-  add_test(NAME dds_shm_clean COMMAND "${CMAKE_COMMAND}" -E echo "fastdds CLI not found; shm files left as they are")
-endif()
+# Shared-memory files (/dev/shm/fastrtps_*) the DDS tests leave (a SIGKILLed peer cannot remove its own) are
+# removed after them: `fastdds shm clean`, plus port files of our domains that no live process maps.
+add_test(NAME dds_shm_clean COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/clean_shm.sh" 41 42 43 44 45 46 47 48 49)
 set_tests_properties(dds_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_dds_shm)
 
 gtest_discover_tests(tt_dds_profile_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_dds_shm TIMEOUT 60)
