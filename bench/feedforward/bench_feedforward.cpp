@@ -34,6 +34,23 @@ void BM_StepPerSetpoint(benchmark::State& st) {
 }
 BENCHMARK(BM_StepPerSetpoint);
 
+// The hydraulic inversion evaluates three times (the spool-lag term needs the spool rate).
+void BM_StepPerSetpointHydraulic(benchmark::State& st) {
+  FeedForwardModel model = paper_servo_model();
+  model.actuator = ActuatorKind::hydraulic;
+  const CentroidPath path = paper_eq32_path();
+  OrientationState s = consistent_hydraulics(model, OrientationState{}, path(0.0));
+  PathPoint from = path(0.0);
+  for (auto _ : st) {
+    const PathPoint to = path(from.time + 2e-3);
+    const StepResult r = step(model, s, from, to);
+    benchmark::DoNotOptimize(r);
+    s = r.state;
+    from = to;
+  }
+}
+BENCHMARK(BM_StepPerSetpointHydraulic);
+
 void BM_QuasiStaticUnloaded(benchmark::State& st) {
   const FeedForwardModel model = paper_servo_model();
   const PathPoint p = paper_eq31_path()(0.1);

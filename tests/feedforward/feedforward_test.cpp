@@ -234,6 +234,118 @@ TEST(Rates, RigidActuatorsAreCommandedTheirLengths) {
   EXPECT_EQ(e.length_commanded_rate, e.length_rate);
 }
 
+FeedForwardModel hydraulic_model() {
+  FeedForwardModel model = paper_servo_model();
+  model.actuator = ActuatorKind::hydraulic;
+  return model;
+}
+
+// The chamber pressures along the integrated motion obey the chamber equations with the valve flows of the
+// needed spool opening (written out here: critically lapped lands, regularised orifice, chamber volumes),
+// dp/dt differenced along the motion; and they stay between tank and supply pressure.
+TEST(HydraulicFeedForward, ChamberPressuresObeyTheValveAndChamberEquations) {
+  const FeedForwardModel model = hydraulic_model();
+  const HydraulicAxis& h = model.hydraulic;
+  const ActuatorLimits& lim = model.mechanism.actuator;
+  const double a_a = std::numbers::pi / 4.0 * h.bore_diameter * h.bore_diameter;
+  const double a_b = a_a - std::numbers::pi / 4.0 * h.rod_diameter * h.rod_diameter;
+  const double k_v = h.no_load_speed * std::sqrt((a_a * a_a + a_b * a_b * a_b / a_a) /
+                                                 (h.supply_pressure - h.tank_pressure));
+  const auto g = [&](double dp) { return dp / std::pow(dp * dp + h.pressure_smoothing * h.pressure_smoothing, 0.25); };
+  const CentroidPath path = paper_eq32_path();
+  constexpr double dt = 1e-4;
+  OrientationState s = consistent_hydraulics(model, OrientationState{}, path(0.0));
+  int checked = 0;
+  for (const double t : {0.13, 0.29, 0.41, 0.66, 0.87}) {
+    s = advance_along(model, s, path, t - dt, 1e-4);
+    const OrientationState s1 = advance_along(model, s, path, t, 1e-5);
+    const OrientationState s2 = advance_along(model, s1, path, t + dt, 1e-5);
+    const Evaluation e0 = evaluate(model, s, path(s.time));
+    const Evaluation e1 = evaluate(model, s1, path(s1.time));
+    const Evaluation e2 = evaluate(model, s2, path(s2.time));
+    ASSERT_EQ(e1.status, Status::ok);
+    ASSERT_FALSE(e1.saturated);
+    for (int j = 0; j < 3; ++j) {
+      const double x = e1.spool[j];
+      const double p_a = e1.pressure_a[j];
+      const double p_b = e1.pressure_b[j];
+      const double q_a = k_v * (x > 0 ? x * g(h.supply_pressure - p_a) : x * g(p_a - h.tank_pressure));
+      const double q_b = k_v * (x > 0 ? x * g(p_b - h.tank_pressure) : x * g(h.supply_pressure - p_b));
+      const double stroke_pos = e1.length[j] - lim.length_min;
+      const double v_a = h.dead_volume + a_a * stroke_pos;
+      const double v_b = h.dead_volume + a_b * (lim.length_max - lim.length_min - stroke_pos);
+      const double dpa = h.bulk_modulus / v_a * (q_a - a_a * e1.length_rate[j]);
+      const double dpb = h.bulk_modulus / v_b * (a_b * e1.length_rate[j] - q_b);
+      const double dpa_fd = (e2.pressure_a[j] - e0.pressure_a[j]) / (2.0 * dt);
+      const double dpb_fd = (e2.pressure_b[j] - e0.pressure_b[j]) / (2.0 * dt);
+      EXPECT_NEAR(dpa_fd, dpa, 1e-4 * (std::abs(dpa) + 1e5)) << "t " << t << " axis " << j;
+      EXPECT_NEAR(dpb_fd, dpb, 1e-4 * (std::abs(dpb) + 1e5)) << "t " << t << " axis " << j;
+      EXPECT_GT(std::min(p_a, p_b), h.tank_pressure);
+      EXPECT_LT(std::max(p_a, p_b), h.supply_pressure);
+      // p_A carries the force: p_A A_A - p_B A_B = f + friction.
+      const double friction = h.viscous_friction * e1.length_rate[j] +
+                              h.coulomb_friction * std::tanh(e1.length_rate[j] / h.coulomb_speed);
+      EXPECT_NEAR(p_a * a_a - p_b * a_b - friction, e1.force[j], 1e-9 * p_a * a_a);
+      ++checked;
+    }
+    s = s2;
+  }
+  EXPECT_EQ(checked, 15);
+}
+
+// The spool lags its command by the time constant: spool_command = spool + tau d(spool)/dt, with the rate
+// differenced along the integrated motion; and the position loop then asks for exactly that command.
+TEST(HydraulicFeedForward, SpoolCommandLeadsTheSpoolByItsTimeConstant) {
+  const FeedForwardModel model = hydraulic_model();
+  const HydraulicAxis& h = model.hydraulic;
+  const CentroidPath path = paper_eq32_path();
+  constexpr double dt = 1e-4;
+  const OrientationState s0 = advance_along(model, consistent_hydraulics(model, OrientationState{}, path(0.0)),
+                                            path, 0.3 - dt, 1e-4);
+  const OrientationState s1 = advance_along(model, s0, path, 0.3, 1e-5);
+  const OrientationState s2 = advance_along(model, s1, path, 0.3 + dt, 1e-5);
+  const Evaluation e0 = evaluate(model, s0, path(s0.time));
+  const Evaluation e1 = evaluate(model, s1, path(s1.time));
+  const Evaluation e2 = evaluate(model, s2, path(s2.time));
+  const Vec3 spool_rate = (e2.spool - e0.spool) / (2.0 * dt);
+  ASSERT_GT(spool_rate.norm(), 0.1);
+  EXPECT_LT((e1.spool_command - (e1.spool + h.spool_time_constant * spool_rate)).norm(), 1e-6);
+  const Vec3 loop = h.position_gain * (e1.length_commanded - e1.length) + h.feedforward_gain * e1.length_commanded_rate;
+  EXPECT_LT((loop - e1.spool_command).norm(), 1e-12);
+  EXPECT_LT((e1.length_commanded_rate - (e2.length_commanded - e0.length_commanded) / (2.0 * dt)).norm(), 1e-6);
+}
+
+TEST(HydraulicFeedForward, AtRestTheSpoolIsAtNullAndTheCommandIsTheLength) {
+  const FeedForwardModel model = hydraulic_model();
+  PathPoint p;
+  p.centroid.position = {0.05, -0.05, 0.6};
+  const OrientationState s = equilibrium_state(model, p);
+  const Evaluation e = evaluate(model, s, p);
+  ASSERT_EQ(e.status, Status::ok);
+  EXPECT_LT(e.spool.norm(), 1e-12);
+  EXPECT_LT((e.length_commanded - e.length).norm(), 1e-15);
+  EXPECT_LT(e.command_offset_rate.norm(), 1e-12);
+  EXPECT_LT(e.pressure_a_rate.norm() + e.pressure_b_rate.norm(), 1e-3);
+}
+
+// Eq. 31 at 1 Hz asks the actuators for more than the reference valve's 1.5 m/s no-load speed; eq. 32 does not.
+TEST(HydraulicFeedForward, Eq31AtOneHertzSaturatesTheReferenceValveAndEq32DoesNot) {
+  const FeedForwardModel model = hydraulic_model();
+  for (const bool circle : {true, false}) {
+    const CentroidPath path = circle ? paper_eq31_path() : paper_eq32_path();
+    OrientationState s = consistent_hydraulics(model, OrientationState{}, path(0.0));
+    bool saturated = false;
+    double speed_max = 0.0;
+    for (int i = 1; i <= 1000; ++i) {
+      s = advance_along(model, s, path, 1e-3 * i);
+      const Evaluation e = evaluate(model, s, path(s.time));
+      saturated = saturated || e.saturated;
+      speed_max = std::max(speed_max, e.length_rate.cwiseAbs().maxCoeff());
+    }
+    EXPECT_EQ(saturated, circle) << "max actuator speed " << speed_max << " m/s";
+  }
+}
+
 TEST(Hermite, MatchesEndConditionsAndReproducesQuintics) {
   // A quintic per axis is reproduced exactly from its (r, v, a) at both ends.
   const auto quintic = [](double t) {
@@ -245,6 +357,7 @@ TEST(Hermite, MatchesEndConditionsAndReproducesQuintics) {
       p.centroid.velocity[i] = c * (0.2 - 0.6 * t + 1.2 * t * t - 2.0 * std::pow(t, 3) + 3.0 * std::pow(t, 4));
       p.centroid.acceleration[i] = c * (-0.6 + 2.4 * t - 6.0 * t * t + 12.0 * std::pow(t, 3));
       p.jerk[i] = c * (2.4 - 12.0 * t + 36.0 * t * t);
+      p.snap[i] = c * (-12.0 + 72.0 * t);
     }
     return p;
   };
@@ -256,6 +369,7 @@ TEST(Hermite, MatchesEndConditionsAndReproducesQuintics) {
     EXPECT_LT((a.centroid.velocity - b.centroid.velocity).norm(), 1e-11);
     EXPECT_LT((a.centroid.acceleration - b.centroid.acceleration).norm(), 1e-10);
     EXPECT_LT((a.jerk - b.jerk).norm(), 1e-9);
+    EXPECT_LT((a.snap - b.snap).norm(), 1e-8);
   }
   EXPECT_THROW(QuinticHermite(quintic(1.0), quintic(1.0)), std::invalid_argument);
 }
@@ -311,6 +425,14 @@ TEST(Validate, RejectsModelsThatCannotBeRun) {
   FeedForwardModel heavy = paper_servo_model();
   heavy.payload_mass = -1.0;
   EXPECT_THROW(validate(heavy), std::invalid_argument);
+  FeedForwardModel leaky = paper_servo_model();
+  leaky.actuator = ActuatorKind::hydraulic;
+  leaky.hydraulic.rod_diameter = leaky.hydraulic.bore_diameter;
+  EXPECT_THROW(validate(leaky), std::invalid_argument);
+  FeedForwardModel no_supply = paper_servo_model();
+  no_supply.actuator = ActuatorKind::hydraulic;
+  no_supply.hydraulic.supply_pressure = no_supply.hydraulic.tank_pressure;
+  EXPECT_THROW(validate(no_supply), std::invalid_argument);
   FeedForwardModel nan_load = paper_servo_model();
   nan_load.external_load.moment.z() = std::nan("");
   EXPECT_THROW(validate(nan_load), std::invalid_argument);

@@ -51,17 +51,37 @@ class DenseFeedForward {
   std::vector<OrientationState> grid_;
 };
 
-double track_with_cvode_twin(const CentroidPath& path) {
-  const FeedForwardModel ff_model = paper_servo_model();
+double track_with_cvode_twin(const CentroidPath& path, const FeedForwardModel& ff_model) {
   const PeriodicResult periodic = find_periodic_orientation(ff_model, path, 0.0, 1.0, OrientationState{});
   EXPECT_TRUE(periodic.converged);
-  const auto dense = std::make_shared<DenseFeedForward>(ff_model, path, periodic.state, 3.1);
+  const OrientationState start = consistent_hydraulics(ff_model, periodic.state, path(0.0));
+  const auto dense = std::make_shared<DenseFeedForward>(ff_model, path, start, 3.1);
 
   dynamics::Model twin;
   twin.mechanism = ff_model.mechanism;
-  twin.actuator.model = dynamics::ActuatorModel::servo;
-  twin.actuator.servo.k_a = ff_model.actuator_stiffness;
-  twin.actuator.servo.c_a = ff_model.actuator_damping;
+  if (ff_model.actuator == ActuatorKind::hydraulic) {
+    twin.actuator.model = dynamics::ActuatorModel::hydraulic;
+    dynamics::HydraulicParams& h = twin.actuator.hydraulic;
+    const HydraulicAxis& a = ff_model.hydraulic;
+    h.bore_diameter = a.bore_diameter;
+    h.rod_diameter = a.rod_diameter;
+    h.dead_volume = a.dead_volume;
+    h.bulk_modulus = a.bulk_modulus;
+    h.supply_pressure = a.supply_pressure;
+    h.tank_pressure = a.tank_pressure;
+    h.no_load_speed = a.no_load_speed;
+    h.spool_time_constant = a.spool_time_constant;
+    h.position_gain = a.position_gain;
+    h.feedforward_gain = a.feedforward_gain;
+    h.viscous_friction = a.viscous_friction;
+    h.coulomb_friction = a.coulomb_friction;
+    h.coulomb_speed = a.coulomb_speed;
+    h.pressure_smoothing = a.pressure_smoothing;
+  } else {
+    twin.actuator.model = dynamics::ActuatorModel::servo;
+    twin.actuator.servo.k_a = ff_model.actuator_stiffness;
+    twin.actuator.servo.c_a = ff_model.actuator_damping;
+  }
   twin.integrator.relative_tolerance = 1e-11;
   twin.integrator.absolute_tolerance_position = 1e-13;
   twin.integrator.absolute_tolerance_velocity = 1e-11;
@@ -71,8 +91,12 @@ double track_with_cvode_twin(const CentroidPath& path) {
   initial.t = 0.0;
   initial.r_world = p0.centroid.position;
   initial.v_world = p0.centroid.velocity;
-  initial.q_world_platform = periodic.state.q_world_platform;
-  initial.omega_body = periodic.state.omega_platform;
+  initial.q_world_platform = start.q_world_platform;
+  initial.omega_body = start.omega_platform;
+  const Evaluation e0 = evaluate(ff_model, start, p0);
+  initial.pressure_a = e0.pressure_a;
+  initial.pressure_b = e0.pressure_b;
+  initial.spool = e0.spool;
 
   const auto command = [dense](double t) {
     const Evaluation e = dense->at(t);
@@ -93,6 +117,15 @@ double track_with_cvode_twin(const CentroidPath& path) {
   return max_error;
 }
 
+double track_with_cvode_twin(const CentroidPath& path) { return track_with_cvode_twin(path, paper_servo_model()); }
+
+FeedForwardModel hydraulic_model(double no_load_speed = 1.5) {
+  FeedForwardModel model = paper_servo_model();
+  model.actuator = ActuatorKind::hydraulic;
+  model.hydraulic.no_load_speed = no_load_speed;
+  return model;
+}
+
 TEST(FeedForwardOnCvodeTwin, ExactFeedForwardKeepsServoTwinOnEq31) {
   const double err = track_with_cvode_twin(paper_eq31_path());
   RecordProperty("max_error_m", sci(err));
@@ -103,6 +136,23 @@ TEST(FeedForwardOnCvodeTwin, ExactFeedForwardKeepsServoTwinOnEq32) {
   const double err = track_with_cvode_twin(paper_eq32_path());
   RecordProperty("max_error_m", sci(err));
   EXPECT_LT(err, 1e-6);
+}
+
+// The hydraulic inversion (chamber pressures, valve, spool lag, position loop) against the twin's hydraulic
+// model: exact up to the integration tolerances.
+TEST(FeedForwardOnCvodeTwin, HydraulicInversionKeepsHydraulicTwinOnEq32) {
+  const double err = track_with_cvode_twin(paper_eq32_path(), hydraulic_model());
+  RecordProperty("max_error_m", sci(err));
+  EXPECT_LT(err, 1e-7);
+}
+
+// Eq. 31 at 1 Hz needs up to 1.56 m/s of actuator speed, beyond the reference valve's 1.5 m/s no-load speed
+// (the feed-forward flags it as saturated, see HydraulicFeedForward tests); with a valve twice as fast the
+// inversion tracks it as well.
+TEST(FeedForwardOnCvodeTwin, HydraulicInversionWithFasterValveKeepsHydraulicTwinOnEq31) {
+  const double err = track_with_cvode_twin(paper_eq31_path(), hydraulic_model(3.0));
+  RecordProperty("max_error_m", sci(err));
+  EXPECT_LT(err, 1e-5);
 }
 
 }  // namespace

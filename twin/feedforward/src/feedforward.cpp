@@ -1,6 +1,8 @@
 #include "tt/feedforward/feedforward.hpp"
 
+#include <algorithm>
 #include <array>
+#include <utility>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -35,7 +37,40 @@ struct Kinematics {
   std::array<Vec3, 3> p_dot;       ///< node velocities [m/s]
 };
 
+/// Regularised orifice law sqrt(|dp|) sign(dp), identical to the twin's (HydraulicAxis::pressure_smoothing).
+double orifice(double dp, double dp0) { return dp / std::sqrt(std::sqrt(dp * dp + dp0 * dp0)); }
+
+/// Chamber volumes at length l, kept positive past the stroke ends as the twin does [m^3].
+std::pair<double, double> chamber_volumes(const FeedForwardModel& model, double l) {
+  const HydraulicAxis& h = model.hydraulic;
+  const ActuatorLimits& lim = model.mechanism.actuator;
+  const double stroke = lim.length_max - lim.length_min;
+  const double x = std::clamp(l - lim.length_min, -0.5 * h.dead_volume / h.area_a(),
+                              stroke + 0.5 * h.dead_volume / h.area_b());
+  return {h.dead_volume + h.area_a() * x, h.dead_volume + h.area_b() * (stroke - x)};
+}
+
+/// Friction of the cylinder at rate l_dot, and its derivative with respect to l_dot.
+std::pair<double, double> friction(const HydraulicAxis& h, double l_dot) {
+  const double th = std::tanh(l_dot / h.coulomb_speed);
+  return {h.viscous_friction * l_dot + h.coulomb_friction * th,
+          h.viscous_friction + h.coulomb_friction / h.coulomb_speed * (1.0 - th * th)};
+}
+
 }  // namespace
+
+double HydraulicAxis::area_a() const { return std::numbers::pi / 4.0 * bore_diameter * bore_diameter; }
+
+double HydraulicAxis::area_b() const {
+  return std::numbers::pi / 4.0 * (bore_diameter * bore_diameter - rod_diameter * rod_diameter);
+}
+
+double HydraulicAxis::valve_coefficient() const {
+  // Unloaded extension at no_load_speed with the valve fully open (same definition as the twin's).
+  const double a_a = area_a();
+  const double a_b = area_b();
+  return no_load_speed * std::sqrt((a_a * a_a + a_b * a_b * a_b / a_a) / (supply_pressure - tank_pressure));
+}
 
 const char* to_string(Status status) {
   switch (status) {
@@ -73,6 +108,30 @@ void validate(const FeedForwardModel& model) {
     require(std::isfinite(model.actuator_damping) && model.actuator_damping >= 0.0,
             "servo actuator damping c_a must be >= 0");
   }
+  if (model.actuator == ActuatorKind::hydraulic) {
+    const HydraulicAxis& h = model.hydraulic;
+    require(std::isfinite(h.bore_diameter) && h.bore_diameter > 0.0, "hydraulic bore diameter must be positive");
+    require(std::isfinite(h.rod_diameter) && h.rod_diameter >= 0.0 && h.rod_diameter < h.bore_diameter,
+            "hydraulic rod diameter must be in [0, bore)");
+    require(std::isfinite(h.dead_volume) && h.dead_volume > 0.0, "hydraulic dead volume must be positive");
+    require(std::isfinite(h.bulk_modulus) && h.bulk_modulus > 0.0, "hydraulic bulk modulus must be positive");
+    require(std::isfinite(h.supply_pressure) && std::isfinite(h.tank_pressure) &&
+                h.supply_pressure > h.tank_pressure,
+            "hydraulic supply pressure must exceed tank pressure");
+    require(std::isfinite(h.no_load_speed) && h.no_load_speed > 0.0, "hydraulic no-load speed must be positive");
+    require(std::isfinite(h.spool_time_constant) && h.spool_time_constant >= 0.0,
+            "hydraulic spool time constant must be >= 0");
+    require(std::isfinite(h.position_gain) && h.position_gain > 0.0, "hydraulic position gain must be positive");
+    require(std::isfinite(h.feedforward_gain) && h.feedforward_gain > 0.0,
+            "hydraulic rate feed-forward gain must be positive (the command offset is integrated through it)");
+    require(std::isfinite(h.viscous_friction) && h.viscous_friction >= 0.0 && std::isfinite(h.coulomb_friction) &&
+                h.coulomb_friction >= 0.0 && std::isfinite(h.coulomb_speed) && h.coulomb_speed > 0.0,
+            "hydraulic friction must be >= 0 with a positive Coulomb speed");
+    require(std::isfinite(h.pressure_smoothing) && h.pressure_smoothing > 0.0,
+            "hydraulic pressure smoothing must be positive");
+    require(model.mechanism.actuator.length_max > model.mechanism.actuator.length_min,
+            "actuator stroke must be positive for the hydraulic chambers");
+  }
 }
 
 Wrench static_load(const FeedForwardModel& model) {
@@ -83,7 +142,77 @@ Wrench static_load(const FeedForwardModel& model) {
   return load;
 }
 
-Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state, const PathPoint& point) {
+namespace {
+
+/// The position loop solved for the command offset, once the spool command is known.
+void finish_hydraulic_command(const FeedForwardModel& model, const OrientationState& state, Evaluation& out) {
+  const HydraulicAxis& h = model.hydraulic;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(out.spool_command[i]) > 1.0) out.saturated = true;
+    const double e = state.command_offset[i];
+    out.command_offset_rate[i] =
+        (out.spool_command[i] - h.feedforward_gain * out.length_rate[i] - h.position_gain * e) / h.feedforward_gain;
+    out.length_commanded[i] = out.length[i] + e;
+    out.length_commanded_rate[i] = out.length_rate[i] + out.command_offset_rate[i];
+  }
+}
+
+/// Hydraulic inversion, per axis: the pressure force must be f plus friction; its rate fixes the spool
+/// opening (the valve law is linear in the opening on either side of null, so this is explicit); the
+/// openings give the chamber-pressure rates (integrated as state); the position loop
+/// x_cmd = K_p (l_cmd - l) + K_ff dl_cmd/dt is then solved for the command offset e = l_cmd - l, whose rate
+/// de/dt = (x_cmd - K_ff dl/dt - K_p e) / K_ff is integrated as state too.
+void hydraulic_command(const FeedForwardModel& model, const OrientationState& state, const Vec3& length_accel,
+                       Evaluation& out) {
+  const HydraulicAxis& h = model.hydraulic;
+  const double a_a = h.area_a();
+  const double a_b = h.area_b();
+  const double k_v = h.valve_coefficient();
+  const double beta = h.bulk_modulus;
+  const double dp0 = h.pressure_smoothing;
+  for (int i = 0; i < 3; ++i) {
+    const double l_dot = out.length_rate[i];
+    const auto [fr, fr_slope] = friction(h, l_dot);
+    // The bore side carries whatever the force needs on top of the rod side: p_A A_A - p_B A_B = f + friction
+    // holds by construction, so integration error (e.g. across the sharp Coulomb friction reversal) never
+    // turns into a force error; only the common pressure level is integrated.
+    const double p_b = state.pressure_b[i];
+    const double force_needed = out.force[i] + fr;
+    const double p_a = (force_needed + p_b * a_b) / a_a;
+    out.pressure_a[i] = p_a;
+    out.pressure_b[i] = p_b;
+    const double force_rate_needed = out.force_rate[i] + fr_slope * length_accel[i];
+    const auto [v_a, v_b] = chamber_volumes(model, out.length[i]);
+    // A_A dp_A/dt - A_B dp_B/dt = force_rate_needed, with the flows K_v x g(.) on the open lands.
+    const double rhs = force_rate_needed + beta * l_dot * (a_a * a_a / v_a + a_b * a_b / v_b);
+    const double gain_open_p = k_v * (a_a * beta / v_a * orifice(h.supply_pressure - p_a, dp0) +
+                                      a_b * beta / v_b * orifice(p_b - h.tank_pressure, dp0));
+    const double gain_open_n = k_v * (a_a * beta / v_a * orifice(p_a - h.tank_pressure, dp0) +
+                                      a_b * beta / v_b * orifice(h.supply_pressure - p_b, dp0));
+    const double gain = rhs >= 0.0 ? gain_open_p : gain_open_n;
+    double x = 0.0;
+    if (gain > 0.0) {
+      x = rhs / gain;
+    } else {
+      out.saturated = true;  // a chamber pressure has left tank..supply: the valve cannot push that way
+    }
+    if (std::abs(x) > 1.0) {
+      out.saturated = true;
+      x = std::clamp(x, -1.0, 1.0);
+    }
+    out.spool[i] = x;
+    const double open_p = std::max(x, 0.0);
+    const double open_n = std::max(-x, 0.0);
+    const double q_a = k_v * (open_p * orifice(h.supply_pressure - p_a, dp0) - open_n * orifice(p_a - h.tank_pressure, dp0));
+    const double q_b = k_v * (open_p * orifice(p_b - h.tank_pressure, dp0) - open_n * orifice(h.supply_pressure - p_b, dp0));
+    out.pressure_a_rate[i] = beta / v_a * (q_a - a_a * l_dot);
+    out.pressure_b_rate[i] = beta / v_b * (a_b * l_dot - q_b);
+  }
+  out.spool_command = out.spool;  // evaluate() adds the spool-lag term tau dx/dt
+  finish_hydraulic_command(model, state, out);
+}
+
+Evaluation evaluate_instant(const FeedForwardModel& model, const OrientationState& state, const PathPoint& point) {
   Evaluation out;
   const CentroidSample& c = point.centroid;
   if (!c.position.allFinite() || !c.velocity.allFinite() || !c.acceleration.allFinite() ||
@@ -205,6 +334,9 @@ Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state
       out.length_commanded_rate = out.length_rate + (out.force_rate + ca * length_accel) / ka;
       break;
     }
+    case ActuatorKind::hydraulic:
+      hydraulic_command(model, state, length_accel, out);
+      break;
   }
 
   out.euler_zyx = euler_zyx(kin.A);
@@ -216,18 +348,76 @@ Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state
   return out;
 }
 
+/// The state and path a time `dt` away, to first order (state) and third order (path), for the central
+/// difference of the spool opening. Symmetric first-order steps keep the difference second-order accurate.
+std::pair<OrientationState, PathPoint> nearby(const OrientationState& s, const PathPoint& p, const Evaluation& e,
+                                              double dt) {
+  OrientationState o = s;
+  o.time += dt;
+  o.q_world_platform.coeffs() += dt * Eigen::Vector4d(e.q_dot_wxyz[1], e.q_dot_wxyz[2], e.q_dot_wxyz[3], e.q_dot_wxyz[0]);
+  o.omega_platform += dt * e.omega_dot_platform;
+  o.pressure_b += dt * e.pressure_b_rate;
+  o.command_offset += dt * e.command_offset_rate;
+  PathPoint q = p;
+  q.time += dt;
+  const CentroidSample& c = p.centroid;
+  q.centroid.position = c.position + dt * (c.velocity + dt / 2.0 * (c.acceleration + dt / 3.0 * p.jerk));
+  q.centroid.velocity = c.velocity + dt * (c.acceleration + dt / 2.0 * p.jerk);
+  q.centroid.acceleration = c.acceleration + dt * (p.jerk + dt / 2.0 * p.snap);
+  q.jerk = p.jerk + dt * p.snap;
+  return {o, q};
+}
+
+}  // namespace
+
+Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state, const PathPoint& point) {
+  Evaluation out = evaluate_instant(model, state, point);
+  const double tau = model.hydraulic.spool_time_constant;
+  if (model.actuator != ActuatorKind::hydraulic || out.status != Status::ok || tau == 0.0) return out;
+  // The spool lags its command: x_cmd = x + tau dx/dt, with dx/dt by a central difference along the motion.
+  constexpr double dt = 1e-5;  // [s]
+  const auto [s_p, p_p] = nearby(state, point, out, dt);
+  const auto [s_m, p_m] = nearby(state, point, out, -dt);
+  const Evaluation e_p = evaluate_instant(model, s_p, p_p);
+  const Evaluation e_m = evaluate_instant(model, s_m, p_m);
+  if (e_p.status != Status::ok || e_m.status != Status::ok) return out;
+  out.spool_command = out.spool + tau * (e_p.spool - e_m.spool) / (2.0 * dt);
+  finish_hydraulic_command(model, state, out);
+  return out;
+}
+
+OrientationState consistent_hydraulics(const FeedForwardModel& model, OrientationState state,
+                                      const PathPoint& point) {
+  if (model.actuator != ActuatorKind::hydraulic) return state;
+  const HydraulicAxis& h = model.hydraulic;
+  state.pressure_b.setConstant(0.5 * (h.supply_pressure + h.tank_pressure));
+  // With these pressures, the offset that makes the loop ask for the needed opening with de/dt = 0.
+  state.command_offset.setZero();
+  const Evaluation e2 = evaluate(model, state, point);
+  if (e2.status != Status::ok) return state;
+  state.command_offset =
+      (e2.spool_command - h.feedforward_gain * e2.length_rate) / h.position_gain;
+  return state;
+}
+
 OrientationState equilibrium_state(const FeedForwardModel& model, const PathPoint& point) {
   OrientationState state;
   state.time = point.time;
   const Wrench load = static_load(model);
-  if (load.force.isZero(0.0) && load.moment.isZero(0.0)) return state;  // unloaded: A = I exactly
-  const StaticsResult statics = inverse_statics(model.mechanism, point.centroid.position, load);
-  if (!statics.converged || !statics.exists) {
-    throw std::runtime_error("feed-forward start: no static equilibrium under the configured load at the first "
-                             "setpoint (inverse statics did not converge)");
+  if (!(load.force.isZero(0.0) && load.moment.isZero(0.0))) {
+    const StaticsResult statics = inverse_statics(model.mechanism, point.centroid.position, load);
+    if (!statics.converged || !statics.exists) {
+      throw std::runtime_error("feed-forward start: no static equilibrium under the configured load at the "
+                               "first setpoint (inverse statics did not converge)");
+    }
+    state.q_world_platform = Eigen::Quaterniond(statics.pose.A_world_platform).normalized();
   }
-  state.q_world_platform = Eigen::Quaterniond(statics.pose.A_world_platform).normalized();
-  return state;
+  // The platform is at rest there, whatever the setpoint says about its motion.
+  PathPoint rest = point;
+  rest.centroid.velocity.setZero();
+  rest.centroid.acceleration.setZero();
+  rest.jerk.setZero();
+  return consistent_hydraulics(model, state, rest);
 }
 
 OrientationState advance_along(const FeedForwardModel& model, const OrientationState& state,
@@ -246,34 +436,37 @@ OrientationState advance_along(const FeedForwardModel& model, const OrientationS
   const long n = steps < 1 ? 1 : steps;
   const double h = span / static_cast<double>(n);
 
-  // State vector [q_w, q_x, q_y, q_z, omega_x, omega_y, omega_z].
-  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  // State vector [q_w, q_x, q_y, q_z, omega (3), p_B (3), l_cmd - l (3)]; the hydraulic part stays constant
+  // for the other actuator models (its rates are zero).
+  using Vec13 = Eigen::Matrix<double, 13, 1>;
   const auto pack = [](const OrientationState& s) {
-    Vec7 x;
+    Vec13 x;
     x << s.q_world_platform.w(), s.q_world_platform.x(), s.q_world_platform.y(), s.q_world_platform.z(),
-        s.omega_platform;
+        s.omega_platform, s.pressure_b, s.command_offset;
     return x;
   };
-  const auto unpack = [](const Vec7& x, double t) {
+  const auto unpack = [](const Vec13& x, double t) {
     OrientationState s;
     s.time = t;
     s.q_world_platform = Eigen::Quaterniond(x[0], x[1], x[2], x[3]);
-    s.omega_platform = x.tail<3>();
+    s.omega_platform = x.segment<3>(4);
+    s.pressure_b = x.segment<3>(7);
+    s.command_offset = x.segment<3>(10);
     return s;
   };
   bool failed = false;
-  const auto rhs = [&](const Vec7& x, const PathPoint& point) {
+  const auto rhs = [&](const Vec13& x, const PathPoint& point) {
     const Evaluation e = evaluate(model, unpack(x, point.time), point);
     if (e.status != Status::ok) {
       failed = true;
       report(e.status);
     }
-    Vec7 dx;
-    dx << e.q_dot_wxyz, e.omega_dot_platform;
+    Vec13 dx;
+    dx << e.q_dot_wxyz, e.omega_dot_platform, e.pressure_b_rate, e.command_offset_rate;
     return dx;
   };
 
-  Vec7 x = pack(state);
+  Vec13 x = pack(state);
   double t = state.time;
   PathPoint p0 = path(t);
   for (long step = 0; step < n; ++step) {
@@ -281,10 +474,10 @@ OrientationState advance_along(const FeedForwardModel& model, const OrientationS
     const double hs = t_next - t;
     const PathPoint pm = path(t + 0.5 * hs);
     const PathPoint p1 = path(t_next);
-    const Vec7 k1 = rhs(x, p0);
-    const Vec7 k2 = rhs(x + 0.5 * hs * k1, pm);
-    const Vec7 k3 = rhs(x + 0.5 * hs * k2, pm);
-    const Vec7 k4 = rhs(x + hs * k3, p1);
+    const Vec13 k1 = rhs(x, p0);
+    const Vec13 k2 = rhs(x + 0.5 * hs * k1, pm);
+    const Vec13 k3 = rhs(x + 0.5 * hs * k2, pm);
+    const Vec13 k4 = rhs(x + hs * k3, p1);
     if (failed) return unpack(x, t);
     x += hs / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     x.head<4>().normalize();  // RK4 does not preserve |q| = 1
@@ -322,7 +515,9 @@ StepResult step(const FeedForwardModel& model, const OrientationState& state, co
   }
   const QuinticHermite segment(from, to);
   PathPoint end = to;
-  end.jerk = segment(to.time).jerk;
+  const PathPoint end_of_segment = segment(to.time);
+  end.jerk = end_of_segment.jerk;
+  end.snap = end_of_segment.snap;
   out.evaluation = evaluate(model, out.state, end);
   return out;
 }
@@ -388,6 +583,7 @@ Evaluation quasi_static(const FeedForwardModel& model, const PathPoint& point) {
   }
   switch (model.actuator) {
     case ActuatorKind::rigid:
+    case ActuatorKind::hydraulic:  // at rest the position loop holds l with the spool at null
       out.length_commanded = out.length;
       out.length_commanded_rate = out.length_rate;
       break;
@@ -409,6 +605,7 @@ CentroidPath paper_eq31_path(double period) {
     p.centroid = paper_eq31(t, period);
     const double w = 2.0 * std::numbers::pi / period;
     p.jerk = -w * w * p.centroid.velocity;  // harmonic in x and y, constant z
+    p.snap = -w * w * p.centroid.acceleration;
     return p;
   };
 }
@@ -420,6 +617,7 @@ CentroidPath paper_eq32_path(double period) {
     p.centroid = paper_eq32(t, period);
     const double w = 2.0 * std::numbers::pi / period;
     p.jerk = -w * w * p.centroid.velocity;
+    p.snap = -w * w * p.centroid.acceleration;
     return p;
   };
 }

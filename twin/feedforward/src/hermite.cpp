@@ -43,12 +43,14 @@ PathPoint QuinticHermite::operator()(double time) const {
   const Vec3 dp = c.col(1) + s * (2.0 * c.col(2) + s * (3.0 * c.col(3) + s * (4.0 * c.col(4) + s * 5.0 * c.col(5))));
   const Vec3 ddp = 2.0 * c.col(2) + s * (6.0 * c.col(3) + s * (12.0 * c.col(4) + s * 20.0 * c.col(5)));
   const Vec3 dddp = 6.0 * c.col(3) + s * (24.0 * c.col(4) + s * 60.0 * c.col(5));
+  const Vec3 ddddp = 24.0 * c.col(4) + s * 120.0 * c.col(5);
   PathPoint out;
   out.time = time;
   out.centroid.position = p;
   out.centroid.velocity = dp / h;
   out.centroid.acceleration = ddp / (h * h);
   out.jerk = dddp / (h * h * h);
+  out.snap = ddddp / (h * h * h * h);
   return out;
 }
 

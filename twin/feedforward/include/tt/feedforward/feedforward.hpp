@@ -24,6 +24,31 @@ namespace tt::feedforward {
 enum class ActuatorKind {
   rigid,  ///< the length is held exactly at the command (holonomic constraint)
   servo,  ///< f_i = k_a (l_cmd,i - l_i) - c_a dl_i/dt along actuator i, compression +
+  hydraulic,  ///< double-acting cylinder, critically lapped valve, spool lag, the controller's position loop
+};
+
+/// One hydraulic axis (the three are alike) as the feed-forward inverts it: the model of PHYSICS.md §5 and of
+/// tt::dynamics' hydraulic twin (same fields and defaults as tt::dynamics::HydraulicParams, so the IK service
+/// fills it from RigDescription). Chamber A is the bore side (its pressure pushes: compression +).
+struct HydraulicAxis {
+  double bore_diameter{0.016};         ///< [m]
+  double rod_diameter{0.008};          ///< [m]
+  double dead_volume{5e-6};            ///< each chamber at its stroke end [m^3]
+  double bulk_modulus{1e9};            ///< beta [Pa]
+  double supply_pressure{50e5};        ///< p_S [Pa]
+  double tank_pressure{0.0};           ///< p_T [Pa]
+  double no_load_speed{1.5};           ///< sets the valve coefficient K_v [m/s]
+  double spool_time_constant{0.005};   ///< [s]
+  double position_gain{40.0};          ///< K_p: spool opening per metre of error [1/m]
+  double feedforward_gain{1.0 / 1.5};  ///< K_ff: spool opening per (m/s) of commanded rate [s/m]
+  double viscous_friction{20.0};       ///< [N s/m]
+  double coulomb_friction{10.0};       ///< F_c, as F_c tanh(v / coulomb_speed) [N]
+  double coulomb_speed{1e-3};          ///< [m/s]
+  double pressure_smoothing{1e4};      ///< orifice law regularisation dp0 [Pa]
+
+  [[nodiscard]] double area_a() const;             ///< [m^2]
+  [[nodiscard]] double area_b() const;             ///< [m^2]
+  [[nodiscard]] double valve_coefficient() const;  ///< K_v [m^3 / (s sqrt(Pa))]
 };
 
 /// Constant description of what the feed-forward compensates. Build it once, validate() it, share it.
@@ -36,6 +61,7 @@ struct FeedForwardModel {
   ActuatorKind actuator{ActuatorKind::servo};
   double actuator_stiffness{1e5};  ///< servo k_a [N/m]; unused for rigid
   double actuator_damping{600.0};  ///< servo c_a [N s/m]; unused for rigid
+  HydraulicAxis hydraulic{};       ///< used for ActuatorKind::hydraulic only; stroke from mechanism.actuator
 };
 
 /// The paper's rig with the reference servo actuators (k_a = 1e5 N/m, c_a = 600 N s/m), no gravity.
@@ -54,6 +80,11 @@ struct OrientationState {
   double time{0.0};                                                   ///< [s]
   Eigen::Quaterniond q_world_platform{Eigen::Quaterniond::Identity()};  ///< unit, maps platform -> base frame
   Vec3 omega_platform{Vec3::Zero()};                                  ///< angular velocity, platform frame [rad/s]
+  // Hydraulic only, set by consistent_hydraulics(). The bore-side pressure is not state: it follows from
+  // the force the actuator must deliver (Evaluation::pressure_a). The rod-side pressure is, because one
+  // spool sets both chamber flows and leaves the common pressure level to its own dynamics.
+  Vec3 pressure_b{Vec3::Zero()};      ///< rod-side chamber pressures [Pa]
+  Vec3 command_offset{Vec3::Zero()};  ///< l_cmd - l [m]
 };
 
 /// A point of the prescribed centroid path, base frame.
@@ -63,6 +94,8 @@ struct PathPoint {
   /// d(acceleration)/dt [m/s^3]. Only length_commanded_rate depends on it; the rest of the evaluation and the
   /// orientation dynamics do not.
   Vec3 jerk{Vec3::Zero()};
+  /// d(jerk)/dt [m/s^4]. Only the hydraulic command uses it (the spool lag is inverted through dx_v/dt).
+  Vec3 snap{Vec3::Zero()};
 };
 
 /// A centroid path given as a function of time (e.g. the paper's trajectories, or a Hermite segment).
@@ -92,6 +125,15 @@ struct Evaluation {
   double tilt{0.0};                          ///< rotation angle of A (axis-angle magnitude) [rad]
   Vec3 omega_dot_platform{Vec3::Zero()};     ///< d(omega_platform)/dt [rad/s^2]
   Eigen::Vector4d q_dot_wxyz{Eigen::Vector4d::Zero()};  ///< dq/dt, components [w, x, y, z] [1/s]
+  // Hydraulic only.
+  Vec3 spool{Vec3::Zero()};                ///< spool opening the valve needs, fraction of full [-1, 1]
+  Vec3 spool_command{Vec3::Zero()};        ///< what the position loop must ask for (spool lag inverted)
+  Vec3 pressure_a{Vec3::Zero()};           ///< bore-side pressure that delivers force + friction [Pa]
+  Vec3 pressure_b{Vec3::Zero()};           ///< rod-side pressure (the state's) [Pa]
+  Vec3 pressure_a_rate{Vec3::Zero()};      ///< [Pa/s]
+  Vec3 pressure_b_rate{Vec3::Zero()};      ///< [Pa/s]
+  Vec3 command_offset_rate{Vec3::Zero()};  ///< d(l_cmd - l)/dt [m/s]
+  bool saturated{false};  ///< the valve cannot deliver (opening beyond full, or pressures outside tank..supply)
 };
 
 /// The feed-forward at one instant: forces, lengths and commands for the state and centroid sample, and the
@@ -103,6 +145,13 @@ struct Evaluation {
 /// unloaded, the loaded inverse-statics orientation otherwise (gravity, payload, external load); omega = 0.
 /// Throws std::runtime_error if inverse statics does not converge there.
 [[nodiscard]] OrientationState equilibrium_state(const FeedForwardModel& model, const PathPoint& point);
+
+/// Hydraulic only: the rod-side pressures and command offset that make the state consistent with `point`
+/// (p_B at the mean of supply and tank as tt::dynamics' set_pressures_for_force does at rest, so that p_A
+/// from the force balance matches the twin's too; the offset that yields the needed spool opening with
+/// no transient). Other models: the state unchanged. equilibrium_state() calls it.
+[[nodiscard]] OrientationState consistent_hydraulics(const FeedForwardModel& model, OrientationState state,
+                                                     const PathPoint& point);
 
 /// Integrate the orientation dynamics along `path` from state.time to `time_end` with fixed-step RK4 of at
 /// most `max_step` seconds (equal steps that land exactly on time_end). time_end < state.time, or a
@@ -119,7 +168,7 @@ struct Evaluation {
                                        Status* status_out = nullptr);
 
 /// What the IK service does per setpoint: advance from `from` to `to` and evaluate at `to`, with the jerk at
-/// `to` taken from the quintic Hermite segment (to.jerk is ignored; setpoints carry r, v, a only). Callers
+/// `to` taken from the quintic Hermite segment (to.jerk and to.snap are ignored; setpoints carry r, v, a only). Callers
 /// that know the exact jerk use advance() and evaluate() instead.
 struct StepResult {
   OrientationState state;  ///< at to.time
