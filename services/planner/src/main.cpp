@@ -1,0 +1,51 @@
+// tt-planner: goals in, time-stamped centroid setpoints out (DESIGN.md §1).
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "planner_node.hpp"
+#include "tt/cli/args.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: tt-planner [options]
+
+Accepts goals on tt/plan/goal, checks each whole path against the rig's workspace and actuator limits, and
+streams centroid setpoints on tt/plan/setpoint at the control rate; reports on tt/plan/goal_status.
+A goal that arrives while another executes is rejected (cancel first).
+
+  --rate HZ               control rate (default 500)
+  --tracking-bound M      |estimated - commanded centroid| that aborts a goal (default 0.05)
+  --rig-timeout S         rig silence that aborts a goal (default 0.5)
+  --speed-max M/S         centroid speed of lead-ins and moves without a duration (default 0.25)
+  --acceleration-max M/S2 their acceleration (default 1.5)
+  --time-base wall|sim    default: $TT_TIME_BASE, else wall. In sim time setpoints advance in lockstep with the
+                          rig's states.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tt::dds::run_main("tt-planner", argc, argv, [](tt::dds::MainContext& ctx) {
+    tt::cli::Args args(ctx.args);
+    if (args.help()) {
+      std::printf("%s%s", kUsage, std::string(tt::dds::dds_options_help()).c_str());
+      return 0;
+    }
+    tt::planner::PlannerOptions options;
+    const double rate = args.positive("--rate", 500.0);
+    options.runner.control_period_ns = static_cast<std::int64_t>(1e9 / rate);
+    options.runner.tracking_bound = args.positive("--tracking-bound", 0.05);
+    options.rig_timeout = args.positive("--rig-timeout", 0.5);
+    options.runner.limits.speed_max = args.positive("--speed-max", 0.25);
+    options.runner.limits.acceleration_max = args.positive("--acceleration-max", 1.5);
+    const char* env_base = std::getenv("TT_TIME_BASE");
+    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    args.finish();
+
+    tt::dds::Node node{{.name = "tt-planner", .dds = ctx.dds, .time_base = base}};
+    tt::planner::PlannerNode planner(node, options);
+    node.run();
+    return 0;
+  });
+}
