@@ -1,1 +1,5 @@
+if(TT_WITH_DDS)
+  add_subdirectory(msgjson)
+  add_subdirectory(mission)
+endif()
 add_subdirectory(ttctl)
