@@ -8,7 +8,8 @@
 //   rigid: l_cmd = l,    servo: l_cmd = l + (f + c_a dl/dt) / k_a.
 //
 // Layout as in the core: a constant FeedForwardModel, a state value (orientation, body angular velocity,
-// time), and free functions. Nothing here allocates in the periodic path or throws after validate().
+// time), and free functions. After validate(), the per-setpoint functions (evaluate, advance, step) never
+// throw: what they cannot serve comes back as a Status.
 
 #include <functional>
 
@@ -118,7 +119,7 @@ struct Evaluation {
   Vec3 length{Vec3::Zero()};                 ///< actuator lengths l_i = |p_{i+1} - b_i| [m]
   Vec3 length_rate{Vec3::Zero()};            ///< dl_i/dt [m/s]
   Vec3 length_commanded{Vec3::Zero()};       ///< l_cmd for the configured actuator model [m]
-  Vec3 length_commanded_rate{Vec3::Zero()};  ///< d(l_cmd)/dt, uses PathPoint::jerk [m/s]
+  Vec3 length_commanded_rate{Vec3::Zero()};  ///< d(l_cmd)/dt, uses PathPoint::jerk (hydraulic: and snap) [m/s]
   Vec3 force_rate{Vec3::Zero()};             ///< df_i/dt, uses PathPoint::jerk [N/s]
   Vec3 spring_length{Vec3::Zero()};          ///< l_s,i = |p_i - b_i| [m]
   Vec3 euler_zyx{Vec3::Zero()};              ///< [psi, theta, phi] of A [rad]
