@@ -41,6 +41,10 @@ TEST(Hydraulic, HeldCommandWithGravitySettlesAtLoadedStaticsWithinServoError) {
   model.gravity = true;
   model.payload_mass = 1.0;
   model.mechanism.spring_damping = 40.0;
+  // A claim at 1e-6 m needs the integration error well below it.
+  model.integrator.relative_tolerance = 1e-9;
+  model.integrator.absolute_tolerance_position = 1e-12;
+  model.integrator.absolute_tolerance_velocity = 1e-10;
   const Vec3 r0(0.05, -0.08, 0.45);
   State start{};
   start.r_world = r0;

@@ -78,6 +78,10 @@ void expect_settles_at_forward_statics(ActuatorModel kind) {
   model.gravity = true;
   model.payload_mass = 1.5;
   model.mechanism.spring_damping = 40.0;  // the 4-5 Hz modes then decay with a time constant of about 1 s
+  // A claim at 1e-6 m needs the integration error well below it.
+  model.integrator.relative_tolerance = 1e-9;
+  model.integrator.absolute_tolerance_position = 1e-12;
+  model.integrator.absolute_tolerance_velocity = 1e-10;
   const Vec3 r0(0.08, -0.05, 0.45);
   const Loading unloaded = inverse_kinematics(model.mechanism, r0);
   State start{};

@@ -195,32 +195,36 @@ Vec3 cable_tensions(const Model& model, const State& state, const Evaluation& e)
   // The load each node shares: external and gravity, plus the d'Alembert inertial wrench.
   const Vec3 force = e.load.force - model.total_mass() * e.v_dot_world;
   const Vec3 moment = e.load.moment - e.A_world_platform * (inertia * e.omega_dot_body + w.cross(inertia * w));
-  std::array<Vec3, 3> rho{};
-  Eigen::Matrix<double, 6, 9> B;
+  // Least-norm node forces h_i with sum h_i = 0 and sum rho_i x h_i = M: since sum rho_i = 0 the normal
+  // equations decouple, h_i = [rho_i]x^T S^-1 M with S = sum [rho_i]x [rho_i]x^T.
+  std::array<Mat3, 3> rho_x{};
+  Mat3 S = Mat3::Zero();
   for (int i = 0; i < 3; ++i) {
-    rho[i] = e.node_world[i] - state.r_world;
-    B.block<3, 3>(0, 3 * i) = Mat3::Identity();
-    B.block<3, 3>(3, 3 * i) = skew(rho[i]);
+    rho_x[i] = skew(e.node_world[i] - state.r_world);
+    S += rho_x[i] * rho_x[i].transpose();
   }
-  Vec6 target;
-  target << Vec3::Zero(), moment;
-  const Eigen::Matrix<double, 9, 1> moment_share = B.transpose() * (B * B.transpose()).ldlt().solve(target);
+  const Vec3 moment_dual = S.ldlt().solve(moment);
 
   // Node i: spring i, actuator i-1 (which ends at p_i), cable i (+T_i u_i), cable i-1 (-T_{i-1} u_{i-1}).
-  Eigen::Matrix<double, 9, 3> C = Eigen::Matrix<double, 9, 3>::Zero();
-  Eigen::Matrix<double, 9, 1> rhs;
+  // Least squares over the 9 balances through the 3x3 normal equations.
   std::array<Vec3, 3> u{};
   for (int i = 0; i < 3; ++i) u[i] = (e.node_world[(i + 1) % 3] - e.node_world[i]).normalized();
+  Mat3 CtC = Mat3::Zero();
+  Vec3 Ctb = Vec3::Zero();
   for (int i = 0; i < 3; ++i) {
     const int prev = (i + 2) % 3;
     const Vec3 node_force = -e.spring_force[i] * e.spring_direction[i] +
                             e.actuator_force[prev] * e.actuator_direction[prev] + force / 3.0 +
-                            moment_share.segment<3>(3 * i);
-    C.block<3, 1>(3 * i, i) = u[i];
-    C.block<3, 1>(3 * i, prev) = -u[prev];
-    rhs.segment<3>(3 * i) = -node_force;
+                            rho_x[i].transpose() * moment_dual;
+    // Rows of node i: +u_i in column i, -u_prev in column prev; right-hand side -node_force.
+    CtC(i, i) += 1.0;
+    CtC(prev, prev) += 1.0;
+    CtC(i, prev) -= u[i].dot(u[prev]);
+    CtC(prev, i) -= u[i].dot(u[prev]);
+    Ctb[i] -= u[i].dot(node_force);
+    Ctb[prev] += u[prev].dot(node_force);
   }
-  return C.colPivHouseholderQr().solve(rhs);
+  return CtC.ldlt().solve(Ctb);
 }
 
 double mechanical_energy(const Model& model, const State& state, const CommandSample& command) {

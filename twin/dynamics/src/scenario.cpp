@@ -168,7 +168,7 @@ TimedWrench parse_push(const json& j, const std::string& path) {
 
 void parse_integrator(const json& j, const std::string& path, IntegratorOptions& o) {
   only_members(j, path, {"relative_tolerance", "absolute_tolerance_position", "absolute_tolerance_velocity",
-                         "absolute_tolerance_pressure", "max_step"});
+                         "absolute_tolerance_pressure", "max_step", "detect_slack"});
   auto num = [&](const char* key, double& out) {
     optional_member(j, key, path, [&](const json& v, const std::string& p) { out = positive_number(v, p); });
   };
@@ -177,6 +177,10 @@ void parse_integrator(const json& j, const std::string& path, IntegratorOptions&
   num("absolute_tolerance_velocity", o.absolute_tolerance_velocity);
   num("absolute_tolerance_pressure", o.absolute_tolerance_pressure);
   num("max_step", o.max_step);
+  optional_member(j, "detect_slack", path, [&](const json& v, const std::string& p) {
+    if (!v.is_boolean()) fail(p, "must be true or false");
+    o.detect_slack = v.get<bool>();
+  });
 }
 
 State parse_initial(const json& j, const std::string& path, const Model& model) {

@@ -182,6 +182,7 @@ struct Simulator::Impl {
   double piece_probe{0.0};  // a time inside the command piece of the current interval
   bool needs_reinit{true};
   bool initialised{false};
+  bool provisional{false};  // the command came from set_command(): its future is not known
   std::vector<SlackEvent> events{};
   SolverStatistics done{};  // counts of integrator runs before the last re-initialisation
 
@@ -328,6 +329,10 @@ struct Simulator::Impl {
     done.jacobian_rhs_evaluations += v;
     CVodeGetNumGEvals(cvode, &v);
     done.root_evaluations += v;
+    CVodeGetNumErrTestFails(cvode, &v);
+    done.error_test_failures += v;
+    CVodeGetNumNonlinSolvConvFails(cvode, &v);
+    done.nonlinear_convergence_failures += v;
   }
 
   [[nodiscard]] SolverStatistics statistics() const {
@@ -344,6 +349,12 @@ struct Simulator::Impl {
     s.jacobian_rhs_evaluations += v;
     CVodeGetNumGEvals(cvode, &v);
     s.root_evaluations += v;
+    CVodeGetNumErrTestFails(cvode, &v);
+    s.error_test_failures += v;
+    CVodeGetNumNonlinSolvConvFails(cvode, &v);
+    s.nonlinear_convergence_failures += v;
+    CVodeGetLastStep(cvode, &s.last_step);
+    CVodeGetLastOrder(cvode, &s.last_order);
     return s;
   }
 
@@ -359,7 +370,7 @@ struct Simulator::Impl {
       if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(cvode, solver, jacobian);
       if (flag == CV_SUCCESS) flag = CVodeSetMaxNumSteps(cvode, o.max_steps_per_advance);
       if (flag == CV_SUCCESS && o.max_step > 0.0) flag = CVodeSetMaxStep(cvode, o.max_step);
-      if (flag == CV_SUCCESS) flag = CVodeRootInit(cvode, 3, &Impl::roots);
+      if (flag == CV_SUCCESS && o.detect_slack) flag = CVodeRootInit(cvode, 3, &Impl::roots);
       if (flag == CV_SUCCESS) flag = CVodeSetProjFn(cvode, &Impl::project);
       if (flag == CV_SUCCESS) flag = CVodeSetNoInactiveRootWarn(cvode);
       initialised = flag == CV_SUCCESS;
@@ -381,8 +392,12 @@ struct Simulator::Impl {
     }
     while (state.t < t_target) {
       const double t_now = state.t;
-      const double stop = next_stop(t_now, t_target);
-      const double probe = 0.5 * (t_now + stop);
+      // The integrator runs freely (outputs are interpolated) up to the next breakpoint of the command or
+      // edge of a push; with a provisional command (set_command) the future is unknown, so it stops at t.
+      double boundary = next_stop(t_now, std::numeric_limits<double>::infinity());
+      if (provisional) boundary = std::min(boundary, t_target);
+      const double stop = std::min(boundary, t_target);
+      const double probe = std::isfinite(boundary) ? 0.5 * (t_now + boundary) : t_now + 1.0;
       if (probe != piece_probe) {
         // Entering a new piece: the rigid constraint needs consistent velocities, and a jump in the command
         // (or a push edge) is a new initial value problem rather than something to step across.
@@ -406,7 +421,8 @@ struct Simulator::Impl {
         state.t = stop;  // an interval too short to integrate across
         continue;
       }
-      CVodeSetStopTime(cvode, stop);
+      // Reached stop times are forgotten by CVODE, so the boundary is set before every call.
+      CVodeSetStopTime(cvode, std::isfinite(boundary) ? boundary : std::numeric_limits<double>::max());
       double t_reached = t_now;
       while (true) {
         const int flag = CVode(cvode, stop, y, &t_reached, CV_NORMAL);
@@ -445,7 +461,14 @@ struct Simulator::Impl {
     });
   }
 
-  void set_commands(CommandSchedule c) {
+  void set_commands(CommandSchedule c, bool is_provisional) {
+    provisional = is_provisional;
+    // The integrator may have stepped past the current time with the old command: restart from here.
+    if (initialised) {
+      double t_internal = state.t;
+      CVodeGetCurrentTime(cvode, &t_internal);
+      if (t_internal > state.t + 1e-14 * (1.0 + std::abs(state.t))) needs_reinit = true;
+    }
     const CommandSample before = command_at(state.t);
     commands = std::move(c);
     piece_probe = next_probe(state.t);
@@ -464,10 +487,10 @@ Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 
-void Simulator::set_commands(CommandSchedule commands) { impl_->set_commands(std::move(commands)); }
+void Simulator::set_commands(CommandSchedule commands) { impl_->set_commands(std::move(commands), false); }
 
 void Simulator::set_command(const Vec3& length, const Vec3& rate) {
-  impl_->set_commands(CommandSchedule::ramp(impl_->state.t, length, rate));
+  impl_->set_commands(CommandSchedule::ramp(impl_->state.t, length, rate), true);
 }
 
 AdvanceResult Simulator::advance_to(double t) { return impl_->advance_to(t); }

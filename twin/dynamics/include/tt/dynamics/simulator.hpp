@@ -73,7 +73,11 @@ struct SolverStatistics {
   long jacobian_evaluations{0};
   long jacobian_rhs_evaluations{0};  ///< spent on difference-quotient Jacobians
   long root_evaluations{0};
+  long error_test_failures{0};
+  long nonlinear_convergence_failures{0};
   long reinitialisations{0};
+  double last_step{0.0};  ///< [s]
+  int last_order{0};
 };
 
 /// Everything a consumer of one output sample needs; what `tt-twin --offline` writes per line.
