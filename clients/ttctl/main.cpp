@@ -11,16 +11,26 @@
 #include <spdlog/spdlog.h>
 
 #include "subcommand.hpp"
+#if TT_WITH_DDS
+#include "tt/dds/logging.hpp"
+#endif
 
 namespace {
 
 using tt::ttctl::Subcommand;
 
-// Subcommands that need DDS (goal, cancel, echo, rig, ...) go here, inside #if TT_WITH_DDS, so that ttctl
-// still builds without DDS.
+// Subcommands that need DDS sit inside #if TT_WITH_DDS, so that ttctl still builds without DDS.
 constexpr Subcommand kSubcommands[] = {
     {"kinematics", "offline IK/FK/statics: JSON lines on stdin, one JSON answer per line on stdout",
      &tt::ttctl::run_kinematics},
+#if TT_WITH_DDS
+    {"goal", "send a goal (circle, line, move-to, waypoints, hold) to tt-planner; its status as JSON lines",
+     &tt::ttctl::run_goal},
+    {"cancel", "cancel a goal", &tt::ttctl::run_cancel},
+    {"status", "goal statuses as JSON lines", &tt::ttctl::run_status},
+    {"echo", "any tt/ topic as JSON lines", &tt::ttctl::run_echo},
+    {"rig", "enable, disable, e-stop or reset the rig; its state", &tt::ttctl::run_rig},
+#endif
 };
 
 void print_usage(std::FILE* out) {
@@ -34,7 +44,17 @@ void print_usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if TT_WITH_DDS
+  // The process logger also takes Fast DDS's own log, which would otherwise go to stdout among the data.
+  try {
+    tt::make_process_logger("ttctl");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ttctl: %s\n", e.what());
+    return 2;
+  }
+#else
   spdlog::set_default_logger(spdlog::stderr_color_mt("ttctl"));
+#endif
   const std::span<char*> args(argv, static_cast<std::size_t>(argc));
   if (args.size() < 2) {
     print_usage(stderr);
@@ -54,6 +74,9 @@ int main(int argc, char** argv) {
   }
   try {
     return found->run(tt::ttctl::Args(args.begin() + 2, args.end()));
+  } catch (const tt::ttctl::UsageError& e) {
+    spdlog::error("{}: {} (see ttctl {} --help)", name, e.what(), name);
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", name, e.what());
     return 1;
