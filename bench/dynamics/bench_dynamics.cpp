@@ -54,9 +54,13 @@ void run_eq31(benchmark::State& bench, ActuatorModel kind, double rtol, Stepping
     stats.rhs_evaluations += s.rhs_evaluations;
     stats.jacobian_evaluations += s.jacobian_evaluations;
     stats.jacobian_rhs_evaluations += s.jacobian_rhs_evaluations;
+    stats.reinitialisations += s.reinitialisations;
+    stats.error_test_failures += s.error_test_failures;
     simulated += duration;
   }
   bench.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  bench.counters["reinit_per_sim_s"] = static_cast<double>(stats.reinitialisations) / simulated;
+  bench.counters["err_fail_per_sim_s"] = static_cast<double>(stats.error_test_failures) / simulated;
   bench.counters["steps_per_sim_s"] = static_cast<double>(stats.steps) / simulated;
   bench.counters["rhs_per_sim_s"] = static_cast<double>(stats.rhs_evaluations) / simulated;
   bench.counters["jac_per_sim_s"] = static_cast<double>(stats.jacobian_evaluations) / simulated;
