@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(dynamics)
 add_subdirectory(feedforward)
