@@ -1,5 +1,7 @@
 if(TT_WITH_DDS)
   add_subdirectory(msgjson)
+  add_subdirectory(mcap)
+  add_subdirectory(record)
   add_subdirectory(mission)
 endif()
 add_subdirectory(ttctl)

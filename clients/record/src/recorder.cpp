@@ -1,0 +1,106 @@
+#include "recorder.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "tt/msgs/topics.hpp"
+#include "tt/record/schemas.hpp"
+
+namespace tt::record {
+
+namespace {
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+// Held-back messages are bounded: a rig without a description must not make the recorder grow without end.
+constexpr std::size_t kMaxHeld = 100'000;
+}  // namespace
+
+Recorder::Recorder(RecorderOptions options, std::shared_ptr<spdlog::logger> log)
+    : options_{std::move(options)},
+      log_{std::move(log)},
+      participant_{options_.dds, "tt-record"},
+      writer_{options_.out, mcap::WriterOptions{.profile = "",
+                                                .library = "tt-record (tensegrity-twin)",
+                                                .compression = options_.compression,
+                                                .chunk_size = options_.chunk_size}} {
+  for (const TopicType* type : select_topics(options_.topics)) {
+    const std::uint16_t schema = writer_.add_schema(std::string{type->type_name}, "omgidl",
+                                                    self_contained_idl(type->idl_file));
+    const std::string topic{type->topic};
+    Topic t{type, nullptr, writer_.add_channel(schema, topic, "cdr", qos_metadata(participant_, topic))};
+    t.reader = std::make_unique<RawReader>(participant_, *type);
+    topics_.push_back(std::move(t));
+  }
+  holding_ = options_.description_wait.count() > 0 && !topics_.empty() &&
+             topics_.front().type->topic == tt::topics::kRigDescription;
+  for (Topic& t : topics_) loop_.on_data(*t.reader, [this, &t] { drain(t); });
+  loop_.every(std::chrono::milliseconds{100}, [this] {
+    if (holding_ && std::chrono::steady_clock::now() >= hold_until_) {
+      log_->warn("no RigDescription within {} s: recording without it first",
+                 std::chrono::duration<double>(options_.description_wait).count());
+      release_held();
+    }
+    if (std::chrono::steady_clock::now() - last_progress_ >= options_.progress_period) progress();
+  });
+}
+
+void Recorder::drain(Topic& topic) {
+  RawSample sample;
+  eprosima::fastdds::dds::SampleInfo info;
+  while (topic.reader->take(sample, info)) {
+    const std::uint64_t log_time = wall_ns();
+    const auto& ts = info.source_timestamp;
+    const std::uint64_t publish_time =
+        ts.seconds() < 0 ? 0 : static_cast<std::uint64_t>(ts.seconds()) * 1'000'000'000U + ts.nanosec();
+    ++topic.count;
+    if (holding_ && &topic != &topics_.front()) {
+      held_.push_back({topic.channel, log_time, publish_time, std::move(sample.cdr)});
+      if (held_.size() >= kMaxHeld) {
+        log_->warn("{} messages held back waiting for a RigDescription: recording without it first", held_.size());
+        release_held();
+      }
+      continue;
+    }
+    writer_.write(topic.channel, log_time, publish_time, sample.cdr);
+    if (holding_) release_held();  // the description is written: now what came before it
+  }
+}
+
+void Recorder::release_held() {
+  holding_ = false;
+  for (const Held& h : held_) writer_.write(h.channel, h.log_time, h.publish_time, h.cdr);
+  held_.clear();
+}
+
+void Recorder::progress() {
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_progress_).count();
+  const std::uint64_t n = writer_.message_count();
+  log_->info("recording {}: {} messages, {:.1f} MB, {:.0f} msg/s", options_.out.string(), n,
+             static_cast<double>(writer_.bytes_written()) / 1e6,
+             dt > 0 ? static_cast<double>(n - last_progress_messages_) / dt : 0.0);
+  last_progress_messages_ = n;
+  last_progress_ = now;
+}
+
+RecorderStats Recorder::run() {
+  started_ = std::chrono::steady_clock::now();
+  last_progress_ = started_;
+  hold_until_ = started_ + options_.description_wait;
+  log_->info("recording {} topic(s) into {}", topics_.size(), options_.out.string());
+  if (options_.duration) {
+    loop_.run_until([] { return false; }, *options_.duration);
+  } else {
+    loop_.run();
+  }
+  // Whatever is still queued in the readers belongs to the recording.
+  for (Topic& t : topics_) drain(t);
+  release_held();
+  writer_.close();
+  RecorderStats stats{writer_.message_count(), writer_.bytes_written(), {}};
+  for (const Topic& t : topics_) stats.messages_per_topic.push_back(t.count);
+  return stats;
+}
+
+}  // namespace tt::record
