@@ -350,12 +350,16 @@ int run_cancel(const Args& args) {
   }
   cancel.header().stamp_ns(tt::dds::wall_now_ns());
   if (!endpoints.goals.write(cancel)) throw std::runtime_error("the cancel could not be written (see the log above)");
-  if (!endpoints.goals.wait_for_acknowledgments(remaining(deadline))) {
-    if (interrupted()) return interrupted_while("waiting for the planner");
-    return no_planner(participant, common);
+  if (!wait) {
+    // Acknowledged by every matched reader, the planner's included (this waits for the writer's next
+    // heartbeat, up to its period). With --wait the goal's status is the answer instead.
+    if (!endpoints.goals.wait_for_acknowledgments(remaining(deadline))) {
+      if (interrupted()) return interrupted_while("waiting for the planner");
+      return no_planner(participant, common);
+    }
+    spdlog::info("cancel of goal {} received by the planner", cancel.goal_id());
+    return kExitOk;
   }
-  spdlog::info("cancel of goal {} received by the planner", cancel.goal_id());
-  if (!wait) return kExitOk;
 
   // A status of the goal (transient-local: it arrives even if the goal ended long ago) within the timeout,
   // then its end. The planner answers nothing for a goal that is not running, so a goal it never had ends here.

@@ -1,0 +1,35 @@
+# ttctl's DDS subcommands and tt::msgjson. Unit (no network): the JSON of every message type, ttctl's command
+# lines. DDS (label dds, domains 60..69): the real ttctl binary against fake planner and rig peers.
+set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
+
+add_executable(tt_msgjson_test msgjson_test.cpp)
+target_link_libraries(tt_msgjson_test PRIVATE tt::msgjson tt::test_samples GTest::gtest_main)
+target_compile_definitions(tt_msgjson_test PRIVATE "TT_IDL_DIR=\"${TT_IDL_DIR}\"")
+tt_warnings(tt_msgjson_test)
+gtest_discover_tests(tt_msgjson_test PROPERTIES LABELS unit)
+
+add_executable(tt_ttctl_cli_test cli_test.cpp)
+target_link_libraries(tt_ttctl_cli_test PRIVATE GTest::gtest_main)
+target_compile_definitions(tt_ttctl_cli_test PRIVATE "TTCTL_PATH=\"$<TARGET_FILE:ttctl>\"")
+add_dependencies(tt_ttctl_cli_test ttctl)
+tt_warnings(tt_ttctl_cli_test)
+gtest_discover_tests(tt_ttctl_cli_test PROPERTIES LABELS unit)
+
+add_executable(tt_ttctl_dds_test ttctl_dds_test.cpp)
+target_link_libraries(tt_ttctl_dds_test PRIVATE tt::dds nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tt_ttctl_dds_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
+  "TTCTL_PATH=\"$<TARGET_FILE:ttctl>\"")
+add_dependencies(tt_ttctl_dds_test ttctl)
+tt_warnings(tt_ttctl_dds_test)
+
+# Shared-memory files (/dev/shm/fastrtps_*) of a participant that could not delete them (a killed ttctl) are
+# removed after these tests; `fastdds shm clean` leaves segments that live processes use.
+find_program(TT_FASTDDS_CLI fastdds DOC "Fast DDS CLI (fastdds-tools)")
+if(TT_FASTDDS_CLI)
+  add_test(NAME ttctl_shm_clean COMMAND "${TT_FASTDDS_CLI}" shm clean)
+else()
+  add_test(NAME ttctl_shm_clean COMMAND "${CMAKE_COMMAND}" -E echo "fastdds CLI not found; shm files left as they are")
+endif()
+set_tests_properties(ttctl_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_ttctl_shm)
+gtest_discover_tests(tt_ttctl_dds_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_ttctl_shm TIMEOUT 90)
