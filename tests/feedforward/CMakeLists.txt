@@ -17,3 +17,5 @@ if(TARGET tt::dynamics)
   tt_feedforward_test(tt_feedforward_twin_test twin_test.cpp)
   target_link_libraries(tt_feedforward_twin_test PRIVATE tt::dynamics)
 endif()
+# The per-setpoint logic of tt-ik (state along a goal, limit checks, reporting), against the RK4 plant too.
+tt_feedforward_test(tt_feedforward_setpoint_ik_test setpoint_ik_test.cpp)

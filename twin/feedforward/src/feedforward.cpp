@@ -320,6 +320,7 @@ Evaluation evaluate_instant(const FeedForwardModel& model, const OrientationStat
     S_dot_f += out.force[i] * (ad - S.col(i) * out.length_rate[i]) / l;
   }
   out.force_rate = S_inv * (mass * point.jerk - spring_force_rate_sum - S_dot_f);
+  out.length_acceleration = length_accel;
 
   // 7. The command for the actuator model.
   switch (model.actuator) {
@@ -525,7 +526,7 @@ StepResult step(const FeedForwardModel& model, const OrientationState& state, co
 Evaluation quasi_static(const FeedForwardModel& model, const PathPoint& point) {
   Evaluation out;
   const CentroidSample& c = point.centroid;
-  if (!c.position.allFinite() || !c.velocity.allFinite()) {
+  if (!c.position.allFinite() || !c.velocity.allFinite() || !c.acceleration.allFinite()) {
     out.status = Status::non_finite;
     return out;
   }
@@ -580,6 +581,12 @@ Evaluation quasi_static(const FeedForwardModel& model, const PathPoint& point) {
     }
     out.length_rate = (actuator_lengths(mech, pose_p) - actuator_lengths(mech, pose_m)) / (2.0 * dt);
     out.force_rate = (f_p - f_m) / (2.0 * dt);
+  }
+  // d2l/dt2 with A held (the static orientation's own rate neglected): (|v|^2 - (dl/dt)^2) / l + s . a.
+  for (int i = 0; i < 3; ++i) {
+    out.length_acceleration[i] =
+        (c.velocity.squaredNorm() - out.length_rate[i] * out.length_rate[i]) / out.length[i] +
+        (platform_node(mech, pose, (i + 1) % 3) - mech.base_node(i)).dot(c.acceleration) / out.length[i];
   }
   switch (model.actuator) {
     case ActuatorKind::rigid:

@@ -120,6 +120,8 @@ struct Evaluation {
   Vec3 length_rate{Vec3::Zero()};            ///< dl_i/dt [m/s]
   Vec3 length_commanded{Vec3::Zero()};       ///< l_cmd for the configured actuator model [m]
   Vec3 length_commanded_rate{Vec3::Zero()};  ///< d(l_cmd)/dt, uses PathPoint::jerk (hydraulic: and snap) [m/s]
+  /// d2l_i/dt2 [m/s^2] (quasi_static(): with the orientation's own rate neglected, exact when unloaded)
+  Vec3 length_acceleration{Vec3::Zero()};
   Vec3 force_rate{Vec3::Zero()};             ///< df_i/dt, uses PathPoint::jerk [N/s]
   Vec3 spring_length{Vec3::Zero()};          ///< l_s,i = |p_i - b_i| [m]
   Vec3 euler_zyx{Vec3::Zero()};              ///< [psi, theta, phi] of A [rad]
