@@ -72,6 +72,43 @@ TEST(RigDescription, FeedForwardCompensatesTheServoItIsTold) {
   EXPECT_DOUBLE_EQ(ff.payload_mass, 0.7 + 0.3);
 }
 
+TEST(RigDescription, FeedForwardInvertsTheHydraulicsItIsTold) {
+  const dynamics::Model model = unusual_model();  // hydraulic, 2.4 m/s valve, K_p 55
+  const auto ff = feedforward_model_from(through_the_wire(describe_rig(model, Backend::twin, "1", 0.2)), 0.0);
+  ASSERT_EQ(ff.actuator, feedforward::ActuatorKind::hydraulic);
+  const dynamics::HydraulicParams& h = model.actuator.hydraulic;
+  EXPECT_EQ(ff.hydraulic.bore_diameter, h.bore_diameter);
+  EXPECT_EQ(ff.hydraulic.rod_diameter, h.rod_diameter);
+  EXPECT_EQ(ff.hydraulic.dead_volume, h.dead_volume);
+  EXPECT_EQ(ff.hydraulic.bulk_modulus, h.bulk_modulus);
+  EXPECT_EQ(ff.hydraulic.supply_pressure, h.supply_pressure);
+  EXPECT_EQ(ff.hydraulic.tank_pressure, h.tank_pressure);
+  EXPECT_EQ(ff.hydraulic.spool_time_constant, h.spool_time_constant);
+  EXPECT_EQ(ff.hydraulic.position_gain, 55.0);
+  EXPECT_EQ(ff.hydraulic.feedforward_gain, h.feedforward_gain);
+  EXPECT_EQ(ff.hydraulic.viscous_friction, h.viscous_friction);
+  EXPECT_EQ(ff.hydraulic.coulomb_friction, h.coulomb_friction);
+  EXPECT_EQ(ff.hydraulic.coulomb_speed, h.coulomb_speed);
+  EXPECT_EQ(ff.hydraulic.pressure_smoothing, h.pressure_smoothing);
+  EXPECT_NEAR(ff.hydraulic.no_load_speed, 2.4, 1e-12);
+  // The twin's and the feed-forward's valve coefficients (two implementations of one definition) agree.
+  EXPECT_NEAR(ff.hydraulic.valve_coefficient(), h.valve_coefficient(), 1e-15 * h.valve_coefficient());
+  EXPECT_EQ(ff.mechanism.actuator.length_max, model.mechanism.actuator.length_max);
+}
+
+TEST(RigDescription, HydraulicDescriptionWithoutAValveGainIsRefused) {
+  tt::RigDescription d = describe_rig(unusual_model(), Backend::twin, "1", 0.2);
+  tt::HydraulicParameters h = d.hydraulic();
+  h.valve_gain(0.0);
+  d.hydraulic(h);
+  try {
+    (void)feedforward_model_from(d, 0.0);
+    FAIL() << "a zero valve gain was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("valve_gain"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RigDescription, InconsistentDescriptionIsRefusedNamingTheField) {
   tt::RigDescription d = describe_rig(unusual_model(), Backend::twin, "1", 0.2);
   d.platform_mass(std::nan(""));

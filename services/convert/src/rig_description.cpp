@@ -1,5 +1,6 @@
 #include "tt/convert/rig_description.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace tt::convert {
@@ -131,6 +132,7 @@ feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& d
   model.gravity = d.gravity_base()[2] != 0.0;
   model.gravity_acceleration = model.gravity ? -d.gravity_base()[2] : 9.81;
   model.payload_mass = d.payload_mass() + payload_mass;
+  (void)from_msg(d.actuator_model());  // refuses a value outside the enum, which the switch would skip
   switch (d.actuator_model()) {
     case tt::ACTUATOR_MODEL_SERVO:
       model.actuator = feedforward::ActuatorKind::servo;
@@ -138,9 +140,34 @@ feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& d
       model.actuator_damping = d.servo().damping();
       break;
     case tt::ACTUATOR_MODEL_RIGID:
-    case tt::ACTUATOR_MODEL_HYDRAULIC:
       model.actuator = feedforward::ActuatorKind::rigid;
       break;
+    case tt::ACTUATOR_MODEL_HYDRAULIC: {
+      model.actuator = feedforward::ActuatorKind::hydraulic;
+      feedforward::HydraulicAxis& h = model.hydraulic;
+      const tt::HydraulicParameters& p = d.hydraulic();
+      h.bore_diameter = p.bore_diameter();
+      h.rod_diameter = p.rod_diameter();
+      h.dead_volume = p.dead_volume();
+      h.bulk_modulus = p.bulk_modulus();
+      h.supply_pressure = p.supply_pressure();
+      h.tank_pressure = p.tank_pressure();
+      h.spool_time_constant = p.spool_time_constant();
+      h.position_gain = p.position_gain();
+      h.feedforward_gain = p.feedforward_gain();
+      h.viscous_friction = p.viscous_friction();
+      h.coulomb_friction = p.coulomb_friction();
+      // The message carries the valve coefficient K_v, the model its no-load speed (K_v is linear in it);
+      // coulomb_speed and pressure_smoothing are not on the wire and keep the twin's defaults.
+      feedforward::HydraulicAxis unit = h;
+      unit.no_load_speed = 1.0;
+      const double k_v_per_speed = unit.valve_coefficient();
+      if (!(std::isfinite(p.valve_gain()) && p.valve_gain() > 0.0 && std::isfinite(k_v_per_speed) &&
+            k_v_per_speed > 0.0))
+        throw std::invalid_argument("RigDescription.hydraulic.valve_gain must be positive (and the cylinder valid)");
+      h.no_load_speed = p.valve_gain() / k_v_per_speed;
+      break;
+    }
   }
   feedforward::validate(model);
   return model;

@@ -22,8 +22,10 @@ enum class Backend { twin, hardware };
 /// The twin model a description states (mechanism, payload, gravity, actuator model and parameters).
 [[nodiscard]] dynamics::Model dynamics_model_from(const tt::RigDescription& description);
 
-/// What tt-ik compensates for the rig it is told about. The hydraulic rig's position loop holds its length
-/// (the controller closes it), so it is compensated as a rigid actuator.
+/// What tt-ik compensates for the rig it is told about: servo (k_a, c_a), rigid, or hydraulic with the cylinder,
+/// valve and controller parameters of the description (the no-load speed recovered from the valve gain; the
+/// Coulomb speed and the orifice smoothing, not on the wire, at the twin's defaults). Platform and description
+/// payload plus `payload_mass`, gravity from gravity_base. Throws std::invalid_argument naming a bad field.
 [[nodiscard]] feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& description,
                                                                    double payload_mass);
 
