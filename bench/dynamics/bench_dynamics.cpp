@@ -23,7 +23,7 @@ void run_eq31(benchmark::State& bench, ActuatorModel kind, double rtol, Stepping
   model.actuator.model = kind;
   if (rtol > 0.0) {
     model.integrator.relative_tolerance = rtol;
-    model.integrator.absolute_tolerance_position = rtol * 1e-3;
+    model.integrator.absolute_tolerance_position = rtol * 1e-3;  // as the defaults: rtol 1e-7, 1e-10 m, 1e-8 m/s
     model.integrator.absolute_tolerance_velocity = rtol * 1e-1;
   }
   const double scale = kind == ActuatorModel::servo ? 1.0 + model.mechanism.k / model.actuator.servo.k_a : 1.0;
@@ -73,6 +73,8 @@ void BM_Eq31Servo(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 0.0);
 void BM_Eq31Hydraulic(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 0.0); }
 void BM_Eq31Rigid(benchmark::State& s) { run_eq31(s, ActuatorModel::rigid, 0.0); }
 void BM_Eq31ServoTight(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 1e-8); }
+void BM_Eq31ServoLoose(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 1e-6); }
+void BM_Eq31HydraulicLoose(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 1e-6); }
 void BM_Eq31HydraulicTight(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 1e-8); }
 void BM_Eq31ServoSetCommand(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 0.0, Stepping::set_command); }
 void BM_Eq31HydraulicSetCommand(benchmark::State& s) {
@@ -86,6 +88,8 @@ BENCHMARK(BM_Eq31Hydraulic)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Eq31Rigid)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Eq31ServoTight)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Eq31HydraulicTight)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Eq31ServoLoose)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Eq31HydraulicLoose)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Eq31ServoSetCommand)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Eq31HydraulicSetCommand)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -79,6 +79,11 @@ double oil_column_frequency(Model model) {
 int main() {
   Model model{};
   model.actuator.model = ActuatorModel::hydraulic;
+  // Figures to print, not a real-time run: integrate far below the digits shown.
+  model.integrator.relative_tolerance = 1e-10;
+  model.integrator.absolute_tolerance_position = 1e-13;
+  model.integrator.absolute_tolerance_velocity = 1e-11;
+  model.integrator.absolute_tolerance_pressure = 1e-4;
   const HydraulicParams& h = model.actuator.hydraulic;
   const StepFigures f = step_response(model, 0.01);
   std::printf("hydraulic step response, 10 mm step of actuator 0 at r = [0, 0, 0.4] (defaults)\n");

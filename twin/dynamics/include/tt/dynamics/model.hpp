@@ -82,12 +82,12 @@ struct TimedWrench {
 };
 
 /// CVODE settings. Tolerances are per state group; the relative tolerance applies to all of them.
-/// The defaults keep the centroid within about 1e-7 m of a 1e-11 reference over 10 s of eq. 31 (servo and
+/// The defaults keep the centroid within 2e-7 m of a 1e-11 reference over 10 s of eq. 31 (servo, rigid and
 /// hydraulic) while running well faster than real time (bench/dynamics); the refdata tests tighten them.
 struct IntegratorOptions {
-  double relative_tolerance{1e-6};
-  double absolute_tolerance_position{1e-9};   ///< r [m], quaternion [-]
-  double absolute_tolerance_velocity{1e-7};   ///< v [m/s], omega [rad/s]
+  double relative_tolerance{1e-7};
+  double absolute_tolerance_position{1e-10};  ///< r [m], quaternion [-]
+  double absolute_tolerance_velocity{1e-8};   ///< v [m/s], omega [rad/s]
   double absolute_tolerance_pressure{1.0};    ///< [Pa]
   double absolute_tolerance_spool{1e-9};      ///< [-]
   double max_step{0.0};                       ///< 0 = no limit [s]
