@@ -1,0 +1,50 @@
+// tt-ik: centroid setpoints in, actuator commands out (DESIGN.md §1).
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "ik_node.hpp"
+#include "tt/cli/args.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: tt-ik [options]
+
+Answers every centroid setpoint on tt/plan/setpoint with an actuator command on tt/ik/command (lengths, length
+rates and feed-forward forces for the setpoint's stamp), for the rig that tt/rig/description describes, or with
+a rejection on tt/ik/status naming the reason (no command then). Acceptances are reported on tt/ik/status when
+the verdict changes, at the start of a goal, and every 0.2 s of stamps.
+
+  --mode dynamic|quasi-static  dynamic (default): the orientation follows its own dynamics along the setpoints of
+                          a goal and the command compensates the rig's actuator model (servo, rigid, hydraulic);
+                          quasi-static: the static equilibrium at each centroid (closed form when unloaded,
+                          loaded statics with a payload or gravity)
+  --payload KG            mass carried at the centroid besides the description's and each setpoint's (default 0)
+  --max-gap S             a longer gap between setpoint stamps restarts the feed-forward at rest (default 0.01)
+  --time-base wall|sim    default: $TT_TIME_BASE, else wall
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tt::dds::run_main("tt-ik", argc, argv, [](tt::dds::MainContext& ctx) {
+    tt::cli::Args args(ctx.args);
+    if (args.help()) {
+      std::printf("%s%s", kUsage, std::string(tt::dds::dds_options_help()).c_str());
+      return 0;
+    }
+    tt::ik::IkOptions options;
+    options.core.mode = tt::feedforward::parse_ik_mode(args.string("--mode", "dynamic"));
+    options.payload_mass = args.number("--payload", 0.0);
+    if (options.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
+    options.core.max_gap = args.positive("--max-gap", options.core.max_gap);
+    const char* env_base = std::getenv("TT_TIME_BASE");
+    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    args.finish();
+
+    tt::dds::Node node{{.name = "tt-ik", .dds = ctx.dds, .time_base = base}};
+    tt::ik::IkNode ik(node, options);
+    node.run();
+    return 0;
+  });
+}
