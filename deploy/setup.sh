@@ -9,6 +9,7 @@ packages=(
   libsundials-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmodbus-dev
   iproute2 util-linux python3
 )
 
