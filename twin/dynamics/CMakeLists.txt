@@ -5,7 +5,8 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 add_library(tt_dynamics
   src/model.cpp
   src/dynamics.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/eigen_dense_solver.cpp)
 add_library(tt::dynamics ALIAS tt_dynamics)
 target_include_directories(tt_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

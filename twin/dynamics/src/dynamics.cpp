@@ -152,7 +152,7 @@ Evaluation evaluate(const Model& model, const State& state, const CommandSample&
   const Vec3 torque_body = A.transpose() * moment_world - w.cross(inertia * w);
   if (kind != ActuatorModel::rigid) {
     e.v_dot_world = force_world / mass;
-    e.omega_dot_body = inertia.ldlt().solve(torque_body);
+    e.omega_dot_body = inertia.inverse() * torque_body;  // 3x3: closed-form inverse, cheaper than a factorisation
     return e;
   }
 
@@ -203,7 +203,7 @@ Vec3 cable_tensions(const Model& model, const State& state, const Evaluation& e)
     rho_x[i] = skew(e.node_world[i] - state.r_world);
     S += rho_x[i] * rho_x[i].transpose();
   }
-  const Vec3 moment_dual = S.ldlt().solve(moment);
+  const Vec3 moment_dual = S.inverse() * moment;
 
   // Node i: spring i, actuator i-1 (which ends at p_i), cable i (+T_i u_i), cable i-1 (-T_{i-1} u_{i-1}).
   // Least squares over the 9 balances through the 3x3 normal equations.
@@ -224,7 +224,7 @@ Vec3 cable_tensions(const Model& model, const State& state, const Evaluation& e)
     Ctb[i] -= u[i].dot(node_force);
     Ctb[prev] += u[prev].dot(node_force);
   }
-  return CtC.ldlt().solve(Ctb);
+  return CtC.inverse() * Ctb;
 }
 
 double mechanical_energy(const Model& model, const State& state, const CommandSample& command) {

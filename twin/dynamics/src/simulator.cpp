@@ -14,6 +14,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "eigen_dense_solver.hpp"
 #include "tt/core/kinematics.hpp"
 
 namespace tt::dynamics {
@@ -202,7 +203,8 @@ struct Simulator::Impl {
     y = N_VNew_Serial(n, context);
     abstol = N_VNew_Serial(n, context);
     jacobian = SUNDenseMatrix(n, n, context);
-    solver = SUNLinSol_Dense(y, jacobian, context);
+    solver = detail::make_eigen_dense_solver(n, context);
+    if (solver == nullptr) solver = SUNLinSol_Dense(y, jacobian, context);
     cvode = CVodeCreate(CV_BDF, context);
     if (y == nullptr || abstol == nullptr || jacobian == nullptr || solver == nullptr || cvode == nullptr) {
       release();
