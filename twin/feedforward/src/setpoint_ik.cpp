@@ -156,7 +156,10 @@ SetpointIk::SetpointIk(FeedForwardModel model, SetpointIkOptions options)
     throw std::invalid_argument("SetpointIkOptions.max_step must be positive");
 }
 
-void SetpointIk::reset() { track_.reset(); }
+void SetpointIk::reset() {
+  track_.reset();
+  after_rejection_ = false;
+}
 
 const FeedForwardModel& SetpointIk::model_with_payload(double payload_mass) {
   const double total = model_.payload_mass + payload_mass;
@@ -180,6 +183,7 @@ SetpointAnswer SetpointIk::on_setpoint(const SetpointInput& setpoint) {
     out.command.reset();
     track_.reset();  // the rig did not get this one: whatever follows starts again at rest
   }
+  after_rejection_ = !out.accepted();
   decide_report(setpoint, out);
   return out;
 }
@@ -233,7 +237,7 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   } else {
     std::string why;
     if (!track_) {
-      why = "first setpoint";
+      why = after_rejection_ ? "after a rejected setpoint" : "first setpoint";
     } else if (track_->goal_id != setpoint.goal_id) {
       why = "new goal";
     } else if (setpoint.stamp_ns <= track_->last_ns) {

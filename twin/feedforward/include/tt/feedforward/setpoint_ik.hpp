@@ -137,6 +137,7 @@ class SetpointIk {
   SetpointIkOptions options_;
   FeedForwardModel loaded_model_;  // model_ with the payload of the current setpoint
   std::optional<Track> track_;
+  bool after_rejection_{false};  // the last setpoint was refused (why the next one starts at rest)
   // Reporting of acceptances: the verdict of the last setpoint and the stamp of the last report.
   std::optional<std::string> last_verdict_;
   std::int64_t last_report_ns_{0};
