@@ -123,7 +123,8 @@ Evaluation evaluate(const Model& model, const State& state, const CommandSample&
   Vec3 force_world = e.load.force;
   Vec3 moment_world = e.load.moment;
   for (int i = 0; i < 3; ++i) {
-    e.spring_force[i] = mech.k * e.spring_length[i] + mech.spring_damping * e.spring_rate[i];
+    e.spring_force[i] =
+        mech.k * model.spring_stiffness_scale[i] * e.spring_length[i] + mech.spring_damping * e.spring_rate[i];
     const Vec3 f = -e.spring_force[i] * e.spring_direction[i];
     force_world += f;
     moment_world += rho[i].cross(f);
@@ -232,7 +233,7 @@ double mechanical_energy(const Model& model, const State& state, const CommandSa
   const Mat3& inertia = model.mechanism.platform.inertia_body;
   const double mass = model.total_mass();
   double energy = 0.5 * mass * state.v_world.squaredNorm() + 0.5 * state.omega_body.dot(inertia * state.omega_body);
-  energy += 0.5 * model.mechanism.k * e.spring_length.squaredNorm();
+  energy += 0.5 * model.mechanism.k * model.spring_stiffness_scale.dot(e.spring_length.cwiseAbs2());
   if (model.gravity) energy += mass * model.gravity_acceleration * state.r_world.z();
   if (model.actuator.model == ActuatorModel::servo)
     energy += 0.5 * model.actuator.servo.k_a * (command.length - e.actuator_length).squaredNorm();

@@ -51,6 +51,8 @@ bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
 void validate(const Model& model) {
   tt::validate(model.mechanism);
   require(non_negative(model.payload_mass), "payload_mass must be finite and >= 0");
+  for (int i = 0; i < 3; ++i)
+    require(non_negative(model.spring_stiffness_scale[i]), "spring_stiffness_scale must be finite and >= 0");
   require(positive(model.gravity_acceleration), "gravity_acceleration must be finite and > 0");
   const auto& a = model.actuator;
   require(non_negative(a.rigid.baumgarte_beta), "actuator.baumgarte_beta must be finite and >= 0");

@@ -100,6 +100,8 @@ struct Model {
   Mechanism mechanism{paper_mechanism()};  ///< geometry, stiffness, spring damping, limits, platform inertia
   double payload_mass{0.0};                ///< point mass rigidly fixed at the centroid [kg]
   bool gravity{false};                     ///< gravity along -z of the base frame
+  /// Per spring i, multiplies mechanism.k: 1 intact, 0 broken (fault injection in tt-rig-emulator).
+  Vec3 spring_stiffness_scale{Vec3::Ones()};
   double gravity_acceleration{9.81};       ///< [m/s^2]
   ActuatorParams actuator{};
   std::vector<TimedWrench> pushes{};       ///< external wrenches over time windows
