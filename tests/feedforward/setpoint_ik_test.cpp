@@ -96,7 +96,10 @@ TEST(SetpointIk, RestartsAtRestOnNewGoalBackwardStampLongGapAndPayloadChange) {
   std::int64_t t = kEpochNs;
   EXPECT_TRUE(ik.on_setpoint(at(t, rest(kHome))).restarted);
   EXPECT_FALSE(ik.on_setpoint(at(t += kPeriodNs, rest(kHome))).restarted);
-  EXPECT_TRUE(ik.on_setpoint(at(t += kPeriodNs, rest(kHome), "other")).restarted) << "new goal id";
+  const SetpointAnswer next_goal = ik.on_setpoint(at(t += kPeriodNs, rest(kHome), "other"));
+  EXPECT_FALSE(next_goal.restarted) << "a new goal without a gap continues the motion";
+  EXPECT_TRUE(next_goal.first_of_goal);
+  EXPECT_TRUE(next_goal.report);
   EXPECT_FALSE(ik.on_setpoint(at(t += kPeriodNs, rest(kHome), "other")).restarted);
   EXPECT_TRUE(ik.on_setpoint(at(t - 5 * kPeriodNs, rest(kHome), "other")).restarted) << "stamp backwards";
   t -= 5 * kPeriodNs;
@@ -105,6 +108,25 @@ TEST(SetpointIk, RestartsAtRestOnNewGoalBackwardStampLongGapAndPayloadChange) {
   SetpointInput heavier = at(t += kPeriodNs, rest(kHome), "other");
   heavier.payload_mass = 0.5;
   EXPECT_TRUE(ik.on_setpoint(heavier).restarted) << "payload changed";
+  SetpointIk strict{paper_servo_model(), {.continue_across_goals = false}};
+  EXPECT_TRUE(strict.on_setpoint(at(kEpochNs, rest(kHome))).restarted);
+  EXPECT_TRUE(strict.on_setpoint(at(kEpochNs + kPeriodNs, rest(kHome), "other")).restarted) << "new goal id";
+}
+
+TEST(SetpointIk, ANewGoalWithoutAGapContinuesTheOrientationAsOneLongGoalWould) {
+  // Two goals back to back give the same commands as one goal over the same setpoints (the time re-basing
+  // costs at most rounding).
+  SetpointIk one{paper_servo_model()};
+  SetpointIk two{paper_servo_model()};
+  const Vec3 r1{0.1, 0.1, 0.45};
+  for (int k = 0; k <= 300; ++k) {
+    const CentroidSample c = move(kHome, r1, 0.3, k * 2e-3);
+    const SetpointAnswer a = one.on_setpoint(at(kEpochNs + k * kPeriodNs, c, "g"));
+    const SetpointAnswer b = two.on_setpoint(at(kEpochNs + k * kPeriodNs, c, k < 160 ? "first" : "second"));
+    ASSERT_TRUE(a.accepted() && b.accepted());
+    EXPECT_LT((a.command->length_commanded - b.command->length_commanded).norm(), 1e-11) << k;
+    EXPECT_LT((a.command->force_feedforward - b.command->force_feedforward).norm(), 1e-8) << k;
+  }
 }
 
 TEST(SetpointIk, RestartMidMotionCommandsTheRestStateAtThatSetpoint) {

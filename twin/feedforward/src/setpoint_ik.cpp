@@ -230,15 +230,16 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   Evaluation e;
   std::optional<Track> next;
   if (options_.mode == IkMode::quasi_static) {
-    out.restarted = !track_ || track_->goal_id != setpoint.goal_id;
+    out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
     next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
                  .payload_mass = setpoint.payload_mass, .last_point = point, .state = {}};
     e = quasi_static(model, point);
   } else {
     std::string why;
+    out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
     if (!track_) {
       why = after_rejection_ ? "after a rejected setpoint" : "first setpoint";
-    } else if (track_->goal_id != setpoint.goal_id) {
+    } else if (out.first_of_goal && !options_.continue_across_goals) {
       why = "new goal";
     } else if (setpoint.stamp_ns <= track_->last_ns) {
       why = "stamp did not advance";
@@ -261,6 +262,15 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
       next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
                    .payload_mass = setpoint.payload_mass, .last_point = point, .state = state};
     } else {
+      if (out.first_of_goal) {
+        // The stream goes on without a gap, so does the platform's motion: keep its orientation state (a start
+        // at rest would leave the rig's remaining orientation oscillation uncompensated) and re-base the time.
+        track_->goal_id = std::string(setpoint.goal_id);
+        track_->last_point.time = 0.0;
+        track_->state.time = 0.0;
+        track_->t0_ns = track_->last_ns;
+        out.reason_text = "feed-forward continues from the previous goal's last setpoint";
+      }
       point.time = static_cast<double>(setpoint.stamp_ns - track_->t0_ns) * 1e-9;
       const StepResult r = step(model, track_->state, track_->last_point, point, options_.max_step);
       e = r.evaluation;
@@ -321,7 +331,7 @@ void SetpointIk::decide_report(const SetpointInput& setpoint, SetpointAnswer& ou
   if (out.accepted() && out.evaluation.saturated) verdict += "+saturated";
   const bool periodic_due = setpoint.stamp_ns < last_report_ns_ ||
                             static_cast<double>(setpoint.stamp_ns - last_report_ns_) * 1e-9 >= options_.report_period;
-  out.report = !out.accepted() || out.restarted || last_verdict_ != verdict || periodic_due;
+  out.report = !out.accepted() || out.restarted || out.first_of_goal || last_verdict_ != verdict || periodic_due;
   if (out.report) last_report_ns_ = setpoint.stamp_ns;
   last_verdict_ = std::move(verdict);
 }

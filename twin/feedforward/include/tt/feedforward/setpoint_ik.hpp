@@ -9,9 +9,12 @@
 //     if (a.report) write an IkStatus;    // every rejection; acceptances on a change, a (re)start, or periodically
 //
 // Dynamic mode runs step() along consecutive setpoints of a goal, with the time in seconds since the goal's first
-// stamp (so that double precision is not spent on the epoch). A new goal id, a stamp that does not advance, a gap
-// longer than `max_gap`, a change of payload or a rejected setpoint restart it at equilibrium_state() at that
-// setpoint. Quasi-static mode answers each setpoint on its own with quasi_static().
+// stamp (so that double precision is not spent on the epoch). A stamp that does not advance, a gap longer than
+// `max_gap`, a change of payload or a rejected setpoint restart it at equilibrium_state() at that setpoint. A new
+// goal id restarts it too unless `continue_across_goals` (the default) and none of the above: then the orientation
+// state carries over, because the platform's motion does (a start at rest there leaves the previous goal's
+// orientation oscillation uncompensated: 0.44 mm instead of 3 um on the servo twin, setpoint_ik_twin_test).
+// Quasi-static mode answers each setpoint on its own with quasi_static().
 //
 // Checks (all violations are named in reason_text; `reason` is the first in this order):
 //   not_finite        NaN or infinity in the setpoint (or its payload), or in the result
@@ -76,6 +79,8 @@ struct SetpointIkOptions {
   double report_period{0.2};
   /// RK4 substep of the orientation integration between setpoints [s].
   double max_step{5e-4};
+  /// A new goal that follows the previous one without a gap continues its orientation state (false: restart).
+  bool continue_across_goals{true};
 };
 
 /// One setpoint, as tt::Setpoint carries it.
@@ -99,8 +104,9 @@ struct SetpointAnswer {
   /// (hydraulic valve saturated, feed-forward restarted).
   std::string reason_text;
   std::optional<IkCommand> command;  ///< present exactly when reason == ok
-  bool restarted{false};  ///< this setpoint (re)started the feed-forward at rest (first of a goal, gap, ...)
-  bool report{false};     ///< worth an IkStatus: every rejection; acceptances on a change, a start, periodically
+  bool restarted{false};  ///< this setpoint (re)started the feed-forward at rest (first setpoint, gap, ...)
+  bool first_of_goal{false};  ///< its goal id differs from the previous accepted setpoint's
+  bool report{false};     ///< worth an IkStatus: every rejection; acceptances on a change, a (re)start, a new goal, periodically
   Evaluation evaluation;  ///< what the feed-forward computed (for logs and tests); meaningless if not_finite
   [[nodiscard]] bool accepted() const { return reason == IkReason::ok; }
 };
