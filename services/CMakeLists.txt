@@ -1,5 +1,8 @@
 add_subdirectory(cli)
+add_subdirectory(rig_safety)
 add_subdirectory(dds)
 add_subdirectory(convert)
 add_subdirectory(planner)
 add_subdirectory(ik)
+add_subdirectory(bridge)
+add_subdirectory(rig_emulator)

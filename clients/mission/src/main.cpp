@@ -260,11 +260,19 @@ class Mission {
       node_.log().error("no planner is listening for goals (is tt-planner running?)");
       return std::nullopt;
     }
-    goals_.write(goal);
-    node_.log().info("goal '{}': {} for {} periods of {} s", goal_id_, name, options_.periods, options_.period);
-    if (!node_.loop().run_until([this] { return status_.has_value(); }, timeout)) {
-      node_.log().error("no planner answered goal '{}' within {} s", goal_id_, options_.timeout);
-      return std::nullopt;
+    // The planner refuses goals until it has heard from the rig; processes started together may need a moment.
+    const auto give_up = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      status_.reset();
+      goals_.write(goal);
+      node_.log().info("goal '{}': {} for {} periods of {} s", goal_id_, name, options_.periods, options_.period);
+      if (!node_.loop().run_until([this] { return status_.has_value(); }, timeout)) {
+        node_.log().error("no planner answered goal '{}' within {} s", goal_id_, options_.timeout);
+        return std::nullopt;
+      }
+      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED && status_->reason().rfind("no rig", 0) == 0;
+      if (!not_ready || std::chrono::steady_clock::now() > give_up) break;
+      node_.loop().run_until([] { return false; }, 200ms);
     }
     // A goal lasts its lead-in, ramps and periods; in wall time that is real seconds, in sim time less.
     const double expected = std::max(status_->duration(), 1.0);

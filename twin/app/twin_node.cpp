@@ -1,0 +1,372 @@
+#include "twin_node.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "tt/cli/args.hpp"
+#include "tt/convert/rig_description.hpp"
+#include "tt/convert/vector.hpp"
+#include "tt/core/mechanism_file.hpp"
+#include "tt/core/statics.hpp"
+#include "tt/dds/node.hpp"
+#include "tt/dynamics/simulator.hpp"
+#include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/RigControlPubSubTypes.h"
+#include "tt/msgs/RigDescriptionPubSubTypes.h"
+#include "tt/msgs/RigStatePubSubTypes.h"
+#include "tt/msgs/TwinTruthPubSubTypes.h"
+#include "tt/msgs/topics.hpp"
+#include "tt/rig_safety/rig_safety.hpp"
+
+namespace tt::twin_app {
+namespace {
+
+constexpr const char* kUsage = R"(usage: tt-twin [options]          (the DDS twin; tt-twin --offline for scenarios)
+
+The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig/description, tt/rig/state
+(what the rig's sensors would report), tt/twin/truth and tt/health. Starts DISABLED, like hardware.
+
+  --actuator rigid|servo|hydraulic   actuator model (default servo)
+  --mechanism FILE         rig file (default $TT_MECHANISM_FILE, else the paper's rig)
+  --start X,Y,Z            starts at rest in equilibrium with its centroid there (default 0,0,0.5)
+  --gravity                gravity along -z
+  --payload KG             point mass fixed at the centroid (default 0)
+  --servo-stiffness N/M    servo k_a (default 1e5);  --servo-damping NS/M  servo c_a (default 600)
+  --no-load-speed M/S      hydraulic valve sizing (default: the model's)
+  --command-timeout S      commands stopping for longer while the last one moved: hold and fault (default 0.2)
+  --rate HZ                wall time: integration and publication rate (default 500)
+  --heartbeat S            sim time: RigState repeated at this wall period while no command comes (default 0.05)
+  --sensor-noise-length M  standard deviation of the measured lengths (default 0)
+  --sensor-noise-force N   standard deviation of the measured forces (default 0)
+  --seed N                 seed of the sensor noise (default 1)
+  --topic-prefix P         publish and subscribe under P/ (shadow mode)
+  --enabled                start ENABLED instead of DISABLED
+  --time-base wall|sim     default $TT_TIME_BASE, else wall
+)";
+
+struct TwinOptions {
+  dynamics::Model model{};
+  Vec3 start{0.0, 0.0, 0.5};
+  double command_timeout{0.2};
+  double rate{500.0};
+  double heartbeat{0.05};
+  double noise_length{0.0};
+  double noise_force{0.0};
+  std::uint64_t seed{1};
+  std::string prefix;
+  bool enabled{false};
+  dds::TimeBase time_base{dds::TimeBase::wall};
+};
+
+Vec3 parse_vector(const std::string& name, const std::string& text) {
+  std::stringstream ss(text);
+  Vec3 v;
+  char comma = 0;
+  if (!(ss >> v.x() >> comma >> v.y() >> comma >> v.z()) || !v.allFinite() || !ss.eof())
+    throw std::invalid_argument(name + ": expected X,Y,Z, got '" + text + "'");
+  return v;
+}
+
+TwinOptions parse_options(cli::Args& args) {
+  TwinOptions o;
+  const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+  const std::string mechanism = args.string("--mechanism", env_mechanism ? env_mechanism : "");
+  o.model.mechanism = mechanism.empty() ? paper_mechanism() : load_mechanism(mechanism);
+  o.model.actuator.model = dynamics::actuator_model_from_string(args.string("--actuator", "servo"));
+  o.model.gravity = args.flag("--gravity");
+  o.model.payload_mass = args.number("--payload", 0.0);
+  o.model.actuator.servo.k_a = args.positive("--servo-stiffness", o.model.actuator.servo.k_a);
+  o.model.actuator.servo.c_a = args.number("--servo-damping", o.model.actuator.servo.c_a);
+  o.model.actuator.hydraulic.no_load_speed = args.positive("--no-load-speed", o.model.actuator.hydraulic.no_load_speed);
+  if (auto s = args.value("--start")) o.start = parse_vector("--start", *s);
+  o.command_timeout = args.positive("--command-timeout", o.command_timeout);
+  o.rate = args.positive("--rate", o.rate);
+  o.heartbeat = args.positive("--heartbeat", o.heartbeat);
+  o.noise_length = args.number("--sensor-noise-length", 0.0);
+  o.noise_force = args.number("--sensor-noise-force", 0.0);
+  o.seed = static_cast<std::uint64_t>(args.number("--seed", 1.0));
+  o.prefix = args.string("--topic-prefix", "");
+  o.enabled = args.flag("--enabled");
+  const char* env_base = std::getenv("TT_TIME_BASE");
+  o.time_base = dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+  args.finish();
+  if (o.noise_length < 0 || o.noise_force < 0) throw std::invalid_argument("sensor noise must be >= 0");
+  dynamics::validate(o.model);
+  return o;
+}
+
+tt::RigMode to_msg(rig::RigMode mode) {
+  switch (mode) {
+    case rig::RigMode::disabled: return tt::RIG_MODE_DISABLED;
+    case rig::RigMode::enabled: return tt::RIG_MODE_ENABLED;
+    case rig::RigMode::fault: return tt::RIG_MODE_FAULT;
+    case rig::RigMode::estop: return tt::RIG_MODE_ESTOP;
+  }
+  return tt::RIG_MODE_FAULT;
+}
+
+class TwinNode {
+ public:
+  TwinNode(dds::Node& node, TwinOptions options)
+      : node_(node),
+        options_(std::move(options)),
+        description_(node.participant(), topics::with_prefix(options_.prefix, topics::kRigDescription),
+                     std::string(topics::kRigDescription)),
+        states_(node.participant(), topics::with_prefix(options_.prefix, topics::kRigState), std::string(topics::kRigState)),
+        truth_(node.participant(), topics::with_prefix(options_.prefix, topics::kTwinTruth), std::string(topics::kTwinTruth)),
+        commands_(node.participant(), topics::with_prefix(options_.prefix, topics::kActuatorCommand),
+                  std::string(topics::kActuatorCommand)),
+        control_(node.participant(), topics::with_prefix(options_.prefix, topics::kRigControl),
+                 std::string(topics::kRigControl)),
+        simulator_(make_simulator()),
+        noise_(options_.seed) {
+    if (options_.enabled) lifecycle_.request(rig::Request::enable);
+    tt::RigDescription d = convert::describe_rig(options_.model, convert::Backend::twin, TT_VERSION, options_.command_timeout);
+    d.header().stamp_ns(now_ns());
+    description_.write(d);
+
+    node_.loop().on_data(control_, [this] { on_control(); });
+    node_.loop().on_data(commands_, [this] { on_commands(); });
+    if (node_.clock().base() == dds::TimeBase::wall) {
+      steady_start_ns_ = dds::steady_now_ns();
+      node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate)), [this] { on_wall_tick(); });
+    } else {
+      node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(options_.heartbeat * 1e9)), [this] { on_heartbeat(); });
+    }
+    node_.loop().every(std::chrono::milliseconds(10), [this] { on_watchdog(); });
+    publish_state();
+    node_.log().info("{} twin at r = [{}, {}, {}] in {} time, {}; command timeout {} s", dynamics::to_string(options_.model.actuator.model),
+                     options_.start.x(), options_.start.y(), options_.start.z(), dds::to_string(node_.clock().base()),
+                     lifecycle_.enabled() ? "enabled" : "disabled (ttctl rig enable)", options_.command_timeout);
+  }
+
+ private:
+  dynamics::Simulator make_simulator() {
+    Vec3 force;
+    const dynamics::State initial = dynamics::equilibrium_state(options_.model, options_.start, &force);
+    hold_length_ = dynamics::holding_command(options_.model, initial, force);
+    return dynamics::Simulator(options_.model, initial, dynamics::CommandSchedule::constant(hold_length_));
+  }
+
+  [[nodiscard]] std::int64_t now_ns() const {
+    return node_.clock().base() == dds::TimeBase::wall ? node_.clock().now_ns()
+                                                        : static_cast<std::int64_t>(std::llround(simulator_.state().t * 1e9));
+  }
+
+  // Holding: the last safe command's lengths, rate zero.
+  void hold() {
+    simulator_.set_command(hold_length_, Vec3::Zero());
+    last_rate_.setZero();
+  }
+
+  void fault(std::uint32_t bits, const std::string& reason) {
+    const bool was = lifecycle_.mode() == rig::RigMode::fault;
+    lifecycle_.raise(bits, reason);
+    hold();
+    if (!was) {
+      node_.log().error("fault: {}; holding", reason);
+      node_.report_error(reason);
+    }
+  }
+
+  void on_control() {
+    control_.take_all([this](const tt::RigControl& c, const auto&) {
+      rig::Request r = rig::Request::disable;
+      switch (c.request()) {
+        case tt::RIG_REQUEST_ENABLE: r = rig::Request::enable; break;
+        case tt::RIG_REQUEST_DISABLE: r = rig::Request::disable; break;
+        case tt::RIG_REQUEST_ESTOP: r = rig::Request::estop; break;
+        case tt::RIG_REQUEST_RESET: r = rig::Request::reset; break;
+      }
+      const std::string refused = lifecycle_.request(r);
+      if (!refused.empty()) node_.log().warn("{} (from {}: {})", refused, c.header().writer_id(), c.reason());
+      else node_.log().info("rig control {} from {} ({}): now {}", static_cast<int>(c.request()), c.header().writer_id(),
+                            c.reason(), static_cast<int>(to_msg(lifecycle_.mode())));
+      if (!lifecycle_.enabled()) hold();
+      if (r == rig::Request::reset || r == rig::Request::enable) node_.set_mode(tt::PROCESS_MODE_RUNNING);
+      publish_state();
+    });
+  }
+
+  void on_commands() {
+    commands_.take_all([this](const tt::ActuatorCommand& c, const auto&) {
+      last_command_steady_ns_ = dds::steady_now_ns();
+      const std::int64_t stamp = c.header().stamp_ns();
+      const bool sim = node_.clock().base() == dds::TimeBase::sim;
+      // Sim time: the command's stamp is the rig's next instant; integrate up to it with what was held.
+      if (sim && static_cast<double>(stamp) * 1e-9 > simulator_.state().t) advance_to(static_cast<double>(stamp) * 1e-9);
+      if (lifecycle_.enabled()) apply(c, stamp);
+      if (sim) publish_state();
+    });
+  }
+
+  void apply(const tt::ActuatorCommand& c, std::int64_t stamp_ns) {
+    const rig::SafeCommand safe = rig::make_safe(options_.model.mechanism.actuator, convert::to_eigen(c.length_commanded()),
+                                                 convert::to_eigen(c.length_rate_commanded()));
+    if (!safe.finite) {
+      fault(rig::fault::internal, "non-finite command (seq " + std::to_string(c.header().seq()) + ")");
+      return;
+    }
+    clamped_ = safe.clamped;
+    if (safe.clamped && ++clamp_count_ % 100 == 1)
+      node_.log().warn("command {} outside the stroke or speed limits: clamped ({} so far)", c.header().seq(), clamp_count_);
+    // First-order hold from the command's stamp: in wall time it arrives a little after it.
+    const double late = node_.clock().base() == dds::TimeBase::wall
+                            ? std::max(0.0, static_cast<double>(node_.clock().now_ns() - stamp_ns) * 1e-9)
+                            : 0.0;
+    const Vec3 length = safe.length + safe.rate * late;
+    simulator_.set_command(length, safe.rate);
+    hold_length_ = rig::make_safe(options_.model.mechanism.actuator, length, Vec3::Zero()).length;
+    last_rate_ = safe.rate;
+    last_command_seq_ = c.header().seq();
+  }
+
+  void advance_to(double t) {
+    const dynamics::AdvanceResult r = simulator_.advance_to(t);
+    if (!r.ok()) {
+      fault(rig::fault::internal, "integration failed: " + r.message);
+      simulator_.reset(simulator_.state());
+      return;
+    }
+    for (const dynamics::SlackEvent& e : r.slack_events)
+      if (e.slack) fault(rig::fault::cable_slack, "cable " + std::to_string(e.cable) + " slack at t = " + std::to_string(e.t) + " s");
+    const Vec3 l = simulator_.sample().length;
+    const ActuatorLimits& limits = options_.model.mechanism.actuator;
+    constexpr double kStrokeTolerance = 1e-3;  // servo overshoot allowance before the stroke end stop is a fault
+    for (int i = 0; i < 3; ++i)
+      if (l[i] < limits.length_min - kStrokeTolerance || l[i] > limits.length_max + kStrokeTolerance)
+        fault(rig::fault::stroke_limit, "actuator " + std::to_string(i) + " at " + std::to_string(l[i]) + " m, outside the stroke");
+  }
+
+  void on_wall_tick() {
+    const double t = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9;
+    advance_to(t);
+    const double behind = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9 - t;
+    if (behind > 1.0 / options_.rate && ++overruns_ % 100 == 1)
+      node_.log().warn("integration slower than real time ({} overruns, {} ticks skipped)", overruns_, node_.loop().overruns());
+    publish_state();
+  }
+
+  void on_heartbeat() {
+    if (dds::steady_now_ns() - last_command_steady_ns_ > static_cast<std::int64_t>(options_.heartbeat * 1e9)) publish_state();
+  }
+
+  void on_watchdog() {
+    if (!lifecycle_.enabled() || last_command_steady_ns_ == 0) return;
+    const double since = static_cast<double>(dds::steady_now_ns() - last_command_steady_ns_) * 1e-9;
+    if (rig::command_timed_out(last_rate_.cwiseAbs().maxCoeff() > rig::kMovingRate, since, options_.command_timeout)) {
+      char reason[128];
+      std::snprintf(reason, sizeof reason, "no command for %.3f s while moving (timeout %.3f s)", since, options_.command_timeout);
+      fault(rig::fault::command_timeout, reason);
+      publish_state();
+    }
+  }
+
+  void publish_state() {
+    const dynamics::Sample s = simulator_.sample();
+    const std::int64_t stamp = now_ns();
+    std::normal_distribution<double> noise_l(0.0, options_.noise_length), noise_f(0.0, options_.noise_force);
+    Vec3 length = s.length, force = s.force;
+    if (options_.noise_length > 0) for (int i = 0; i < 3; ++i) length[i] += noise_l(noise_);
+    if (options_.model.actuator.model == dynamics::ActuatorModel::hydraulic) {
+      // What a pressure-based load cell reports: the chamber forces, without the friction it cannot see.
+      const dynamics::HydraulicParams& h = options_.model.actuator.hydraulic;
+      force = s.pressure_a * h.area_a() - s.pressure_b * h.area_b();
+    }
+    if (options_.noise_force > 0) for (int i = 0; i < 3; ++i) force[i] += noise_f(noise_);
+
+    tt::RigState st;
+    st.header().stamp_ns(stamp);
+    st.length_measured(convert::to_array(length));
+    st.length_rate_measured(convert::to_array(s.length_rate));
+    st.force_measured(convert::to_array(force));
+    st.pressure_a(convert::to_array(s.pressure_a));
+    st.pressure_b(convert::to_array(s.pressure_b));
+    estimate_pose(length, st);
+    st.mode(to_msg(lifecycle_.mode()));
+    st.fault_flags(lifecycle_.faults());
+    st.fault_text(lifecycle_.fault_text());
+    st.last_command_seq(last_command_seq_);
+    st.clamped(clamped_);
+    states_.write(st);
+
+    tt::TwinTruth tr;
+    tr.header().stamp_ns(stamp);
+    tr.position_base(convert::to_array(s.r_world));
+    tr.orientation_wxyz(convert::to_wxyz(s.q_world_platform));
+    tr.velocity_base(convert::to_array(s.v_world));
+    tr.angular_velocity_body(convert::to_array(s.omega_body));
+    tr.spring_length(convert::to_array(s.spring_length));
+    tr.actuator_length(convert::to_array(s.length));
+    tr.actuator_length_rate(convert::to_array(s.length_rate));
+    tr.actuator_force(convert::to_array(s.force));
+    tr.cable_tension(convert::to_array(s.tension));
+    const Mat3& Ib = options_.model.mechanism.platform.inertia_body;
+    const double kinetic = 0.5 * options_.model.total_mass() * s.v_world.squaredNorm() + 0.5 * s.omega_body.dot(Ib * s.omega_body);
+    tr.energy_kinetic(kinetic);
+    tr.energy_total(s.energy);
+    tr.energy_potential(s.energy - kinetic);
+    truth_.write(tr);
+  }
+
+  // The pose the rig's own sensors imply: forward kinematics of the measured lengths (with the rig's known
+  // load when there is one), as the hardware bridge estimates it.
+  void estimate_pose(const Vec3& length, tt::RigState& st) const {
+    const Mechanism& m = options_.model.mechanism;
+    const bool loaded = options_.model.gravity && options_.model.total_mass() > 0;
+    if (!loaded) {
+      const std::optional<Vec3> r = forward_kinematics(m, length);
+      st.pose_valid(r.has_value());
+      st.position_estimate_base(convert::to_array(r.value_or(Vec3::Constant(NAN))));
+      st.orientation_estimate_wxyz({1.0, 0.0, 0.0, 0.0});
+      return;
+    }
+    Wrench load;
+    load.force = {0.0, 0.0, -options_.model.total_mass() * options_.model.gravity_acceleration};
+    const StaticsResult fs = forward_statics(m, length, load);
+    st.pose_valid(fs.exists && fs.converged);
+    st.position_estimate_base(convert::to_array(fs.pose.r_world));
+    st.orientation_estimate_wxyz(convert::to_wxyz(Eigen::Quaterniond(fs.pose.A_world_platform)));
+  }
+
+  dds::Node& node_;
+  TwinOptions options_;
+  dds::Writer<tt::RigDescriptionPubSubType> description_;
+  dds::Writer<tt::RigStatePubSubType> states_;
+  dds::Writer<tt::TwinTruthPubSubType> truth_;
+  dds::Reader<tt::ActuatorCommandPubSubType> commands_;
+  dds::Reader<tt::RigControlPubSubType> control_;
+  Vec3 hold_length_{Vec3::Zero()};
+  dynamics::Simulator simulator_;
+  rig::RigLifecycle lifecycle_;
+  std::mt19937_64 noise_;
+  Vec3 last_rate_{Vec3::Zero()};
+  std::uint64_t last_command_seq_{0};
+  std::int64_t last_command_steady_ns_{0};
+  std::int64_t steady_start_ns_{0};
+  bool clamped_{false};
+  std::uint64_t clamp_count_{0};
+  std::uint64_t overruns_{0};
+};
+
+}  // namespace
+
+int run_twin_node(int argc, char** argv) {
+  return dds::run_main("tt-twin", argc, argv, [](dds::MainContext& ctx) {
+    cli::Args args(ctx.args);
+    if (args.help() || args.flag("--help-dds")) {
+      std::printf("%s%s", kUsage, std::string(dds::dds_options_help()).c_str());
+      return 0;
+    }
+    TwinOptions options = parse_options(args);
+    dds::Node node{{.name = "tt-twin", .dds = ctx.dds, .time_base = options.time_base}};
+    TwinNode twin(node, std::move(options));
+    node.run();
+    return 0;
+  });
+}
+
+}  // namespace tt::twin_app
