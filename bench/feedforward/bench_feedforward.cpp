@@ -4,6 +4,7 @@
 
 #include "tt/feedforward/feedforward.hpp"
 #include "tt/feedforward/periodic.hpp"
+#include "tt/feedforward/setpoint_ik.hpp"
 
 namespace {
 
@@ -50,6 +51,21 @@ void BM_StepPerSetpointHydraulic(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_StepPerSetpointHydraulic);
+
+// All of tt-ik's work per setpoint along eq. 31 (step, static stability check, limit checks, tensions).
+void BM_SetpointIk(benchmark::State& st) {
+  SetpointIk ik{paper_servo_model(), {.mode = st.range(0) == 0 ? IkMode::dynamic : IkMode::quasi_static}};
+  const CentroidPath path = paper_eq31_path();
+  std::int64_t k = 0;
+  for (auto _ : st) {
+    const PathPoint p = path(static_cast<double>(k) * 2e-3);
+    const SetpointAnswer a = ik.on_setpoint({.goal_id = "eq31", .stamp_ns = k * 2'000'000, .centroid = p.centroid});
+    benchmark::DoNotOptimize(a);
+    ++k;
+  }
+  st.SetLabel(st.range(0) == 0 ? "dynamic" : "quasi-static");
+}
+BENCHMARK(BM_SetpointIk)->Arg(0)->Arg(1);
 
 void BM_QuasiStaticUnloaded(benchmark::State& st) {
   const FeedForwardModel model = paper_servo_model();
