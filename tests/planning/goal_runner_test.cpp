@@ -149,3 +149,25 @@ TEST(GoalRunner, OnlyTheFullSpeedPeriodsAreScored) {
 
 }  // namespace
 }  // namespace tt::planning
+
+namespace tt::planning {
+namespace {
+
+TEST(GoalRunner, ANextGoalStartsWhereTheLastLeftTheCentroidUntilTheRigIsDisturbed) {
+  GoalRunner runner;
+  std::int64_t t = 0;
+  GoalRequest first;
+  first.id = "a";
+  first.kind = GoalKind::move_to;
+  first.target = {0.05, 0.0, 0.5};
+  EXPECT_FALSE(runner.rest_position());
+  ASSERT_EQ(runner.submit(paper_mechanism(), first, {0, 0, 0.5}, t).state, GoalState::executing);
+  while (runner.busy()) (void)runner.setpoint_at(t += kPeriod);
+  ASSERT_TRUE(runner.rest_position());
+  EXPECT_LT((*runner.rest_position() - first.target).norm(), 1e-12);
+  runner.forget_rest();
+  EXPECT_FALSE(runner.rest_position());
+}
+
+}  // namespace
+}  // namespace tt::planning

@@ -94,8 +94,11 @@ void PlannerNode::on_goals() {
     if (not_ready && !runner_.busy()) {
       update = runner_.reject(request, *not_ready);
     } else {
-      const Vec3 r_now = convert::to_eigen(last_state_ ? last_state_->position_estimate_base()
-                                                        : std::array<double, 3>{NAN, NAN, NAN});
+      Vec3 r_now = convert::to_eigen(last_state_ ? last_state_->position_estimate_base()
+                                                  : std::array<double, 3>{NAN, NAN, NAN});
+      if (const std::optional<Vec3> rest = runner_.rest_position();
+          rest && (*rest - r_now).norm() <= options_.runner.tracking_bound)
+        r_now = *rest;
       update = runner_.submit(*mechanism_, request, r_now, now_ns());
     }
     if (update.state == planning::GoalState::rejected) {
@@ -119,6 +122,7 @@ void PlannerNode::on_states() {
     last_state_ = s;
     last_state_steady_ns_ = dds::steady_now_ns();
     node_.clock().set_sim_ns(s.header().stamp_ns());
+    if (s.mode() != tt::RIG_MODE_ENABLED) runner_.forget_rest();
     if (!runner_.busy()) return;
     if (s.mode() != tt::RIG_MODE_ENABLED) {
       const auto u = runner_.abort(std::string("the rig is ") + mode_name(s.mode()) +

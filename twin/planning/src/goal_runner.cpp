@@ -110,6 +110,7 @@ std::optional<GoalUpdate> GoalRunner::abort(const std::string& reason) {
   GoalUpdate u = update(GoalState::aborted, reason);
   u.progress = progress() ? progress()->progress : 0.0;
   running_.reset();
+  rest_valid_ = false;
   return u;
 }
 
@@ -141,8 +142,14 @@ std::optional<SetpointOut> GoalRunner::setpoint_at(std::int64_t t_ns) {
     u.progress = 1.0;
     finished_ = u;
     running_.reset();
+    rest_valid_ = true;
   }
   return out;
+}
+
+std::optional<Vec3> GoalRunner::rest_position() const {
+  if (running_ || !rest_valid_ || !last_setpoint_) return std::nullopt;
+  return last_setpoint_->centroid.position;
 }
 
 std::optional<GoalUpdate> GoalRunner::take_finished() {

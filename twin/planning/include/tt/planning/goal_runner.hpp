@@ -89,6 +89,14 @@ class GoalRunner {
   /// written for that stamp. Returns the abort update if it did.
   [[nodiscard]] std::optional<GoalUpdate> observe(std::int64_t t_ns, const Vec3& r_measured);
 
+  /// Where the last goal left the centroid at rest, while nothing has disturbed the rig since (forget_rest()).
+  /// A goal that follows another starts there: the rig's pose estimate (forward kinematics of the measured
+  /// lengths, with the equilibrium orientation) is off by the platform's residual sway, which would make the
+  /// next lead-in start with a jump.
+  [[nodiscard]] std::optional<Vec3> rest_position() const;
+  /// The rig was disabled, faulted or otherwise left where the planner put it.
+  void forget_rest() noexcept { rest_valid_ = false; }
+
   [[nodiscard]] bool busy() const noexcept { return running_.has_value(); }
   [[nodiscard]] const std::string& running_id() const;
   [[nodiscard]] const RunnerOptions& options() const noexcept { return options_; }
@@ -109,6 +117,7 @@ class GoalRunner {
   std::optional<Running> running_;
   std::optional<GoalUpdate> finished_;
   std::optional<SetpointOut> last_setpoint_;
+  bool rest_valid_{false};
   std::deque<std::pair<std::int64_t, Vec3>> recent_;  ///< (stamp, commanded centroid), for observe()
 };
 
