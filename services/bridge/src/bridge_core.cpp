@@ -1,0 +1,301 @@
+#include "bridge_core.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <spdlog/fmt/fmt.h>
+
+namespace tt::bridge {
+
+namespace mm = tt::modbus_map;
+
+namespace {
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+template <class A>
+Vec3 to_vec(const A& a) {
+  return Vec3(a[0], a[1], a[2]);
+}
+
+}  // namespace
+
+BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
+  validate(config_.mechanism);
+  if (!(config_.command_timeout > 0) || !(config_.heartbeat_timeout > 0) || !(config_.sensor_stale_time >= 0) ||
+      !(config_.force_mismatch_max >= 0) || !(config_.payload_mass >= 0))
+    throw std::invalid_argument("bridge: timeouts must be > 0, thresholds and payload >= 0");
+  const ActuatorLimits& lim = config_.mechanism.actuator;
+  range_.length_min = lim.length_min;
+  range_.length_max = lim.length_max;
+  range_.speed_max = lim.speed_max;
+}
+
+void BridgeCore::raise(std::uint32_t bits, const std::string& reason) {
+  if ((lifecycle_.faults() & bits) == bits) return;  // already known: keep the first reason
+  lifecycle_.raise(bits, reason);
+}
+
+bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns) {
+  if (!lifecycle_.enabled() || !connected_) return false;
+  command_ = command;
+  command_steady_ns_ = steady_ns;
+  command_since_enable_ = true;
+  return true;
+}
+
+std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_ns) {
+  switch (request) {
+    case tt::RIG_REQUEST_ENABLE: {
+      if (!connected_) return "enable refused: not connected to the servo controller";
+      const bool was = lifecycle_.enabled();
+      std::string refused = lifecycle_.request(rig::Request::enable);
+      if (refused.empty() && !was) {
+        command_since_enable_ = false;
+        command_.reset();
+        enable_hold_length_ = to_vec(last_state_.length_measured());
+      }
+      return refused;
+    }
+    case tt::RIG_REQUEST_DISABLE: return lifecycle_.request(rig::Request::disable);
+    case tt::RIG_REQUEST_ESTOP: return lifecycle_.request(rig::Request::estop);
+    case tt::RIG_REQUEST_RESET:
+      reset_until_ns_ = steady_ns + static_cast<std::int64_t>(config_.reset_pulse_time * 1e9);
+      heartbeat_changed_ns_ = steady_ns;
+      for (auto& t : length_changed_ns_) t = steady_ns;
+      force_mismatch_since_ns_ = -1;
+      return lifecycle_.request(rig::Request::reset);
+  }
+  return "unknown request";
+}
+
+void BridgeCore::estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force) {
+  (void)force;
+  const double m = config_.mechanism.platform.mass + config_.payload_mass;
+  out.pose_valid(false);
+  if (!config_.gravity) {
+    // Without a load the statics' answer is the closed form (A = I).
+    if (const auto r = forward_kinematics(config_.mechanism, length)) {
+      out.pose_valid(true);
+      out.position_estimate_base({(*r)[0], (*r)[1], (*r)[2]});
+      out.orientation_estimate_wxyz({1.0, 0.0, 0.0, 0.0});
+    }
+    return;
+  }
+  Wrench load;
+  load.force = Vec3(0.0, 0.0, -m * config_.gravity_acceleration);
+  const StaticsResult s = forward_statics(config_.mechanism, length, load);
+  if (!s.exists || !s.converged) return;
+  const Eigen::Quaterniond q(s.pose.A_world_platform);
+  out.pose_valid(true);
+  out.position_estimate_base({s.pose.r_world[0], s.pose.r_world[1], s.pose.r_world[2]});
+  out.orientation_estimate_wxyz({q.w(), q.x(), q.y(), q.z()});
+}
+
+mm::HoldingImage BridgeCore::hold_registers(const Vec3& length, std::uint16_t control) {
+  mm::HostCommand c;
+  c.host_heartbeat = host_heartbeat_;
+  for (int i = 0; i < 3; ++i) {
+    mm::AxisCommand& a = c.axis[static_cast<std::size_t>(i)];
+    a.length_target = std::clamp(length[i], range_.length_min, range_.length_max);
+    a.control = control;
+  }
+  // Clamped, finite, rate 0: cannot fail.
+  return *mm::encode_command(c, range_).value;
+}
+
+CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
+                              const mm::Result<mm::ControllerStatus>& status) {
+  CycleOutput out;
+  ++host_heartbeat_;
+  if (!status.ok()) {
+    const bool rejected = status.error.rfind(kRejectedPrefix, 0) == 0;
+    if (configured_ || rejected) {
+      configured_ = true;
+      raise(rejected ? tt::RIG_FAULT_CONTROLLER : tt::RIG_FAULT_COMMUNICATION, "servo controller: " + status.error);
+      tt::RigState s = last_state_;
+      s.header().stamp_ns(stamp_ns);
+      s.pose_valid(false);
+      s.mode(tt::RIG_MODE_FAULT);
+      s.fault_flags(lifecycle_.faults());
+      s.fault_text(lifecycle_.fault_text());
+      s.last_command_seq(last_command_seq_);
+      last_state_ = s;
+      out.state = s;
+    }
+    connected_ = rejected && connected_;
+    comm_error_ = status.error;
+    hold_valid_ = false;
+    return out;
+  }
+  const mm::ControllerStatus& st = *status.value;
+  if (!connected_) {
+    // (Re)connected: the supervision clocks start now, so old silence is not held against the controller.
+    heartbeat_previous_ = st.heartbeat;
+    heartbeat_changed_ns_ = steady_ns;
+    for (int i = 0; i < 3; ++i) {
+      length_counts_previous_[static_cast<std::size_t>(i)] =
+          static_cast<std::int32_t>(std::lround(st.axis[static_cast<std::size_t>(i)].length / mm::kLengthPerCount));
+      length_changed_ns_[static_cast<std::size_t>(i)] = steady_ns;
+    }
+    connected_ = true;
+    configured_ = true;
+  }
+
+  Vec3 length;
+  Vec3 velocity;
+  Vec3 force;
+  Vec3 p_a;
+  Vec3 p_b;
+  for (int i = 0; i < 3; ++i) {
+    const mm::AxisStatus& a = st.axis[static_cast<std::size_t>(i)];
+    length[i] = a.length;
+    velocity[i] = a.velocity;
+    p_a[i] = a.pressure_a;
+    p_b[i] = a.pressure_b;
+    force[i] = a.pressure_a * config_.hydraulic.area_a() - a.pressure_b * config_.hydraulic.area_b();
+  }
+
+  // Supervision of the controller.
+  if (st.heartbeat != heartbeat_previous_) {
+    heartbeat_previous_ = st.heartbeat;
+    heartbeat_changed_ns_ = steady_ns;
+  } else if (seconds(steady_ns - heartbeat_changed_ns_) > config_.heartbeat_timeout) {
+    raise(tt::RIG_FAULT_CONTROLLER, fmt::format("servo controller heartbeat stale for more than {} s",
+                                                config_.heartbeat_timeout));
+  }
+  const bool resetting = steady_ns < reset_until_ns_;
+  for (int i = 0; i < 3; ++i) {
+    const mm::AxisStatus& a = st.axis[static_cast<std::size_t>(i)];
+    if (!resetting && a.fault != mm::FaultCode::none &&
+        !(a.fault == mm::FaultCode::estop && lifecycle_.mode() == rig::RigMode::estop))
+      raise(tt::RIG_FAULT_CONTROLLER, fmt::format("servo controller axis {}: {}", i, mm::to_string(a.fault)));
+    const auto counts = static_cast<std::int32_t>(std::lround(a.length / mm::kLengthPerCount));
+    if (counts != length_counts_previous_[static_cast<std::size_t>(i)]) {
+      length_counts_previous_[static_cast<std::size_t>(i)] = counts;
+      length_changed_ns_[static_cast<std::size_t>(i)] = steady_ns;
+    } else if (config_.sensor_stale_time > 0 &&
+               seconds(steady_ns - length_changed_ns_[static_cast<std::size_t>(i)]) > config_.sensor_stale_time) {
+      raise(tt::RIG_FAULT_CONTROLLER,
+            fmt::format("axis {} length transducer frozen (unchanged for more than {} s)", i, config_.sensor_stale_time));
+    }
+  }
+
+  tt::RigState s;
+  s.header().stamp_ns(stamp_ns);
+  s.length_measured({length[0], length[1], length[2]});
+  s.length_rate_measured({velocity[0], velocity[1], velocity[2]});
+  s.force_measured({force[0], force[1], force[2]});
+  s.pressure_a({p_a[0], p_a[1], p_a[2]});
+  s.pressure_b({p_b[0], p_b[1], p_b[2]});
+  estimate_pose(s, length, force);
+  if (!s.pose_valid()) raise(tt::RIG_FAULT_STROKE_LIMIT, "the measured lengths have no forward-kinematics solution");
+
+  // Plausibility of the forces at rest: the described mechanism (unloaded closed form f = k l, or the
+  // statics with gravity) against what the pressures say.
+  if (config_.force_mismatch_max > 0 && velocity.cwiseAbs().maxCoeff() < config_.rest_speed && s.pose_valid()) {
+    Vec3 expected;
+    if (!config_.gravity) {
+      expected = config_.mechanism.k * length;
+    } else {
+      Wrench load;
+      load.force = Vec3(0.0, 0.0, -(config_.mechanism.platform.mass + config_.payload_mass) * config_.gravity_acceleration);
+      const StaticsResult r = forward_statics(config_.mechanism, length, load);
+      expected = r.exists ? r.loading.force : force;
+    }
+    const double mismatch = (force - expected).cwiseAbs().maxCoeff();
+    if (mismatch > config_.force_mismatch_max) {
+      if (force_mismatch_since_ns_ < 0) force_mismatch_since_ns_ = steady_ns;
+      if (seconds(steady_ns - force_mismatch_since_ns_) >= config_.force_mismatch_time)
+        raise(tt::RIG_FAULT_FORCE_LIMIT,
+              fmt::format("measured forces disagree with the described mechanism at rest by {:.1f} N (broken spring "
+                          "or unexpected load?)",
+                          mismatch));
+    } else {
+      force_mismatch_since_ns_ = -1;
+    }
+  } else {
+    force_mismatch_since_ns_ = -1;
+  }
+
+  // Command timeout (the twin's rule): the stream stopped while the last command still moved.
+  if (lifecycle_.enabled() && command_) {
+    const bool moving = to_vec(command_->length_rate_commanded()).cwiseAbs().maxCoeff() > rig::kMovingRate;
+    if (rig::command_timed_out(moving, seconds(steady_ns - command_steady_ns_), config_.command_timeout))
+      raise(tt::RIG_FAULT_COMMAND_TIMEOUT,
+            fmt::format("no command for more than {} s while moving; holding", config_.command_timeout));
+  }
+
+  // What to write.
+  if (lifecycle_.enabled()) {
+    hold_valid_ = false;
+    mm::HostCommand c;
+    c.host_heartbeat = host_heartbeat_;
+    Vec3 target_length = enable_hold_length_;
+    Vec3 target_rate = Vec3::Zero();
+    Vec3 target_force = Vec3::Zero();
+    if (command_since_enable_ && command_) {
+      // Extrapolated along the commanded rate to now, as the twin applies l_cmd(t) = l + rate (t - t_cmd).
+      const double age = seconds(steady_ns - command_steady_ns_);
+      const rig::SafeCommand safe =
+          rig::make_safe(config_.mechanism.actuator,
+                         to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age,
+                         to_vec(command_->length_rate_commanded()));
+      const Vec3 ff = to_vec(command_->force_feedforward());
+      if (!safe.finite || !ff.allFinite()) {
+        raise(tt::RIG_FAULT_INTERNAL, "a non-finite command reached the bridge");
+      } else {
+        target_length = safe.length;
+        target_rate = safe.rate;
+        target_force = ff.cwiseMax(-range_.force_abs_max).cwiseMin(range_.force_abs_max);
+        if (last_command_seq_ != command_->header().seq()) clamped_ = safe.clamped;
+        last_command_seq_ = command_->header().seq();
+      }
+    }
+    if (lifecycle_.enabled()) {
+      for (int i = 0; i < 3; ++i) {
+        mm::AxisCommand& a = c.axis[static_cast<std::size_t>(i)];
+        a.length_target = std::clamp(target_length[i], range_.length_min, range_.length_max);
+        a.rate_target = target_rate[i];
+        a.force_feedforward = target_force[i];
+        a.control = mm::kControlEnable;
+      }
+      mm::Result<mm::HoldingImage> image = mm::encode_command(c, range_);
+      if (image.ok()) {
+        out.write = *image.value;
+        ++commands_written_;
+      } else {
+        raise(tt::RIG_FAULT_INTERNAL, "command not encodable: " + image.error);
+      }
+    }
+  }
+  if (!lifecycle_.enabled()) {
+    // Inactive or fault: axes disabled (the controller holds where it is); targets at the lengths held since
+    // leaving ENABLED, never a command.
+    if (!hold_valid_) {
+      hold_length_ = length;
+      hold_valid_ = true;
+    }
+    std::uint16_t control = 0;
+    if (lifecycle_.mode() == rig::RigMode::estop) control |= mm::kControlEstop;
+    if (steady_ns < reset_until_ns_) control |= mm::kControlReset;
+    out.write = hold_registers(hold_length_, control);
+  }
+
+  switch (lifecycle_.mode()) {
+    case rig::RigMode::disabled: s.mode(tt::RIG_MODE_DISABLED); break;
+    case rig::RigMode::enabled: s.mode(tt::RIG_MODE_ENABLED); break;
+    case rig::RigMode::fault: s.mode(tt::RIG_MODE_FAULT); break;
+    case rig::RigMode::estop: s.mode(tt::RIG_MODE_ESTOP); break;
+  }
+  s.fault_flags(lifecycle_.faults());
+  s.fault_text(lifecycle_.fault_text());
+  s.last_command_seq(last_command_seq_);
+  s.clamped(clamped_);
+  last_state_ = s;
+  out.state = s;
+  return out;
+}
+
+}  // namespace tt::bridge

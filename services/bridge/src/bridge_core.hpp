@@ -1,0 +1,115 @@
+#pragma once
+// The bridge's cycle without transport: what the controller reported (or that it could not be read), the
+// latest ActuatorCommand and the lifecycle requests in; the RigState to publish and the holding registers to
+// write out. Unit-tested without a network or DDS (Drake's sender/receiver split).
+//
+// Lifecycle (ros2_control): UNCONFIGURED (never connected: nothing published) -> INACTIVE = RigMode DISABLED
+// (connected, states read and published, commands refused, axes disabled) -> ACTIVE = ENABLED (axes enabled,
+// commands written) -> FAULT / ESTOP (axes disabled: the controller holds; only RESET leaves, into DISABLED).
+// The DDS behaviour is the twin's (tt::rig::RigLifecycle, make_safe, command_timed_out are shared).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "tt/core/statics.hpp"
+#include "tt/dynamics/model.hpp"
+#include "tt/modbus_map/register_map.hpp"
+#include "tt/msgs/ActuatorCommand.h"
+#include "tt/msgs/RigControl.h"
+#include "tt/msgs/RigState.h"
+#include "tt/rig_safety/rig_safety.hpp"
+
+namespace tt::bridge {
+
+/// The error text of a status whose registers arrived but were rejected (the connection is fine, the
+/// controller is not): such a status faults with RIG_FAULT_CONTROLLER, a transport failure with
+/// RIG_FAULT_COMMUNICATION.
+inline constexpr const char* kRejectedPrefix = "register value rejected: ";
+
+struct BridgeConfig {
+  Mechanism mechanism{paper_mechanism()};
+  dynamics::HydraulicParams hydraulic{};  ///< the cylinders (force from chamber pressures)
+  double payload_mass{0.0};               ///< at the centroid [kg], for the pose estimate
+  bool gravity{false};
+  double gravity_acceleration{9.81};
+  double command_timeout{0.1};            ///< [s], steady clock
+  double heartbeat_timeout{0.05};         ///< controller heartbeat unchanged this long -> FAULT [s]
+  /// A measured length bit-identical this long -> the transducer is frozen (a live one dithers in its last
+  /// count) [s]; 0 disables the check.
+  double sensor_stale_time{0.2};
+  /// At rest (every |velocity| below rest_speed), measured forces further than this from the forces the
+  /// forward statics predicts at the measured lengths, for force_mismatch_time, mean the mechanism is not the
+  /// one described (a broken spring, a lost payload) -> FAULT (RIG_FAULT_FORCE_LIMIT) [N]; 0 disables.
+  double force_mismatch_max{15.0};
+  double force_mismatch_time{0.1};        ///< [s]
+  double rest_speed{0.005};               ///< [m/s]
+  double reset_pulse_time{0.02};          ///< RESET bit held this long; controller faults ignored meanwhile [s]
+};
+
+/// What one cycle produces.
+struct CycleOutput {
+  std::optional<tt::RigState> state{};          ///< nullopt while unconfigured
+  std::optional<modbus_map::HoldingImage> write{};  ///< nullopt: nothing to write (not connected)
+};
+
+class BridgeCore {
+ public:
+  /// Throws std::invalid_argument for an invalid mechanism or timeouts.
+  explicit BridgeCore(BridgeConfig config);
+
+  /// The latest command from tt/ik/command, received at steady time `steady_ns`. Refused (ignored) unless
+  /// ENABLED; returns false then.
+  bool on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns);
+  /// A lifecycle request from tt/rig/control; returns a refusal message or "".
+  std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
+
+  /// One cycle at steady time `steady_ns` (stamp `stamp_ns` in the run's time base). `status` is the decoded
+  /// controller status, or nullopt with `error` when the controller could not be read (connection lost or
+  /// a register value rejected).
+  [[nodiscard]] CycleOutput cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
+                                  const modbus_map::Result<modbus_map::ControllerStatus>& status);
+
+  /// Connection state as the node's reconnect logic sees it.
+  [[nodiscard]] bool configured() const { return configured_; }
+  [[nodiscard]] const rig::RigLifecycle& lifecycle() const { return lifecycle_; }
+  [[nodiscard]] const BridgeConfig& config() const { return config_; }
+  [[nodiscard]] const modbus_map::AxisRange& range() const { return range_; }
+  /// Commands written to the controller with ENABLE set since start (the fault tests read it via logs).
+  [[nodiscard]] long commands_written() const { return commands_written_; }
+
+ private:
+  void raise(std::uint32_t bits, const std::string& reason);
+  void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
+  modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
+
+  BridgeConfig config_;
+  modbus_map::AxisRange range_{};
+  rig::RigLifecycle lifecycle_{};
+  bool configured_{false};
+  bool connected_{false};
+  std::string comm_error_{};
+  // latest command
+  std::optional<tt::ActuatorCommand> command_{};
+  std::int64_t command_steady_ns_{0};
+  bool command_since_enable_{false};
+  std::uint64_t last_command_seq_{0};
+  bool clamped_{false};
+  Vec3 enable_hold_length_{Vec3::Zero()};
+  // held targets while not following a command
+  Vec3 hold_length_{Vec3::Zero()};
+  bool hold_valid_{false};
+  // controller supervision
+  std::uint16_t heartbeat_previous_{0};
+  std::int64_t heartbeat_changed_ns_{0};
+  std::array<std::int32_t, 3> length_counts_previous_{};
+  std::array<std::int64_t, 3> length_changed_ns_{};
+  std::int64_t force_mismatch_since_ns_{-1};
+  std::int64_t reset_until_ns_{0};
+  std::uint16_t host_heartbeat_{0};
+  long commands_written_{0};
+  // last measurement, for the states published after the connection is lost
+  tt::RigState last_state_{};
+};
+
+}  // namespace tt::bridge

@@ -1,0 +1,116 @@
+#include "bridge_node.hpp"
+
+#include <chrono>
+
+#include "tt/convert/rig_description.hpp"
+#include "tt/msgs/topics.hpp"
+
+namespace tt::bridge {
+
+namespace {
+
+const char* mode_name(tt::RigMode m) {
+  switch (m) {
+    case tt::RIG_MODE_DISABLED: return "DISABLED";
+    case tt::RIG_MODE_ENABLED: return "ENABLED";
+    case tt::RIG_MODE_FAULT: return "FAULT";
+    case tt::RIG_MODE_ESTOP: return "ESTOP";
+  }
+  return "?";
+}
+
+const char* request_name(tt::RigRequest r) {
+  switch (r) {
+    case tt::RIG_REQUEST_ENABLE: return "enable";
+    case tt::RIG_REQUEST_DISABLE: return "disable";
+    case tt::RIG_REQUEST_ESTOP: return "estop";
+    case tt::RIG_REQUEST_RESET: return "reset";
+  }
+  return "?";
+}
+
+dynamics::Model described_model(const BridgeConfig& c) {
+  dynamics::Model m;
+  m.mechanism = c.mechanism;
+  m.payload_mass = c.payload_mass;
+  m.gravity = c.gravity;
+  m.gravity_acceleration = c.gravity_acceleration;
+  m.actuator.model = dynamics::ActuatorModel::hydraulic;
+  m.actuator.hydraulic = c.hydraulic;
+  return m;
+}
+
+}  // namespace
+
+BridgeNode::BridgeNode(dds::Node& node, BridgeOptions options)
+    : node_(node),
+      options_(std::move(options)),
+      core_(options_.core),
+      client_(options_.host, options_.port, options_.response_timeout),
+      commands_(node.participant(), std::string(topics::kActuatorCommand)),
+      control_(node.participant(), std::string(topics::kRigControl)),
+      states_(node.participant(), std::string(topics::kRigState)),
+      description_(node.participant(), std::string(topics::kRigDescription)) {
+  tt::RigDescription d = convert::describe_rig(described_model(options_.core), convert::Backend::hardware,
+                                               "0.1.0", options_.core.command_timeout);
+  d.header().stamp_ns(node_.clock().now_ns());
+  description_.write(d);
+  node_.loop().on_data(commands_, [this] { on_commands(); });
+  node_.loop().on_data(control_, [this] { on_control(); });
+  node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate_hz)), [this] { on_cycle(); });
+  node_.log().info("bridge to the servo controller at {}: {:.0f} Hz, command timeout {} s, payload {} kg{}",
+                   client_.endpoint(), options_.rate_hz, options_.core.command_timeout, options_.core.payload_mass,
+                   options_.core.gravity ? ", gravity" : "");
+}
+
+void BridgeNode::on_commands() {
+  commands_.take_all([this](const tt::ActuatorCommand& c, const auto&) {
+    (void)core_.on_command(c, dds::steady_now_ns());
+  });
+}
+
+void BridgeNode::on_control() {
+  control_.take_all([this](const tt::RigControl& c, const auto&) {
+    const std::string refused = core_.on_request(c.request(), dds::steady_now_ns());
+    if (refused.empty())
+      node_.log().info("rig request {} ({}): applied", request_name(c.request()), c.reason());
+    else
+      node_.log().warn("rig request {} ({}): {}", request_name(c.request()), c.reason(), refused);
+  });
+}
+
+void BridgeNode::on_cycle() {
+  const std::int64_t now = dds::steady_now_ns();
+  if (!client_.connected() && now >= next_connect_ns_) {
+    std::string error;
+    if (client_.connect(error)) {
+      node_.log().info("connected to the servo controller at {}", client_.endpoint());
+      backoff_ = 0.0;
+      last_connect_error_.clear();
+    } else {
+      backoff_ = backoff_ == 0.0 ? options_.backoff_min : std::min(2.0 * backoff_, options_.backoff_max);
+      next_connect_ns_ = now + static_cast<std::int64_t>(backoff_ * 1e9);
+      if (error != last_connect_error_) node_.log().warn("{} (retrying, backoff up to {} s)", error, options_.backoff_max);
+      last_connect_error_ = error;
+    }
+  }
+  const modbus_map::Result<modbus_map::ControllerStatus> status = client_.read_status(core_.range());
+  CycleOutput out = core_.cycle(now, node_.clock().now_ns(), status);
+  if (out.write && client_.connected()) {
+    std::string error;
+    if (!client_.write_command(*out.write, error)) node_.log().warn("{}", error);
+  }
+  if (out.state) {
+    if (!published_once_ || out.state->mode() != last_mode_) {
+      node_.log().info("rig {}{}{} ({} commands written so far)", mode_name(out.state->mode()),
+                       out.state->fault_text().empty() ? "" : ": ", out.state->fault_text(), core_.commands_written());
+      node_.set_mode(out.state->mode() == tt::RIG_MODE_FAULT ? tt::PROCESS_MODE_DEGRADED : tt::PROCESS_MODE_RUNNING);
+      if (out.state->mode() == tt::RIG_MODE_FAULT) node_.report_error(out.state->fault_text());
+      last_mode_ = out.state->mode();
+      published_once_ = true;
+    }
+    states_.write(*out.state);
+  }
+}
+
+}  // namespace tt::bridge

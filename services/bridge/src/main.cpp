@@ -1,0 +1,75 @@
+// tt-bridge: the hardware bridge (DESIGN.md §1, §4). Talks Modbus/TCP to the rig's hydraulic servo controller
+// (or tt-rig-emulator) and publishes the same tt/rig/* topics as tt-twin, with RigDescription.backend hardware.
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "bridge_node.hpp"
+#include "tt/cli/args.hpp"
+#include "tt/core/mechanism_file.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: tt-bridge [options]
+
+Lifecycle as ros2_control's: unconfigured (no controller yet, nothing published) -> DISABLED (connected, states
+published, commands refused) -> ENABLED (ttctl rig enable: axes enabled, the latest tt/ik/command written each
+cycle, clamped to stroke and speed) -> FAULT or ESTOP (axes disabled, the controller holds; only ttctl rig reset
+leaves, into DISABLED). Connection loss, a stale controller heartbeat, a controller fault, a frozen transducer,
+forces at rest that disagree with the mechanism, or a moving command stream that stops all fault.
+
+  --controller HOST:PORT  the servo controller (default 127.0.0.1:1502)
+  --rate HZ               control cycle (default 500)
+  --command-timeout S     (default 0.1)
+  --payload KG            mass at the centroid, for the pose estimate by forward statics (default 0)
+  --gravity               gravity along -z in the pose estimate
+  --mechanism FILE        default: $TT_MECHANISM_FILE, else the paper's rig
+  --heartbeat-timeout S   controller heartbeat unchanged this long faults (default 0.05)
+  --sensor-stale S        a measured length unchanged to the count this long faults; 0 off (default 0.2)
+  --force-mismatch N      at rest, measured forces this far from the mechanism's fault; 0 off (default 15)
+  --response-timeout S    per Modbus request (default 0.02)
+  --time-base wall|sim    stamps (default: $TT_TIME_BASE, else wall); the bridge runs in wall time
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tt::dds::run_main("tt-bridge", argc, argv, [](tt::dds::MainContext& ctx) {
+    tt::cli::Args args(ctx.args);
+    if (args.help()) {
+      std::printf("%s%s", kUsage, std::string(tt::dds::dds_options_help()).c_str());
+      return 0;
+    }
+    tt::bridge::BridgeOptions options;
+    const std::string controller = args.string("--controller", "127.0.0.1:1502");
+    const auto colon = controller.rfind(':');
+    if (colon == std::string::npos || colon == 0) throw std::invalid_argument("--controller: expected HOST:PORT");
+    options.host = controller.substr(0, colon);
+    char* end = nullptr;
+    const long port = std::strtol(controller.c_str() + colon + 1, &end, 10);
+    if (*end != '\0' || port < 1 || port > 65535) throw std::invalid_argument("--controller: bad port in '" + controller + "'");
+    options.port = static_cast<int>(port);
+    options.rate_hz = args.positive("--rate", options.rate_hz);
+    options.core.command_timeout = args.positive("--command-timeout", options.core.command_timeout);
+    options.core.payload_mass = args.number("--payload", 0.0);
+    if (options.core.payload_mass < 0) throw std::invalid_argument("--payload: must be >= 0");
+    options.core.gravity = args.flag("--gravity");
+    const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+    if (const auto file = args.value("--mechanism"))
+      options.core.mechanism = tt::load_mechanism(*file);
+    else if (env_mechanism != nullptr && *env_mechanism != '\0')
+      options.core.mechanism = tt::load_mechanism(env_mechanism);
+    options.core.heartbeat_timeout = args.positive("--heartbeat-timeout", options.core.heartbeat_timeout);
+    options.core.sensor_stale_time = args.number("--sensor-stale", options.core.sensor_stale_time);
+    options.core.force_mismatch_max = args.number("--force-mismatch", options.core.force_mismatch_max);
+    options.response_timeout = args.positive("--response-timeout", options.response_timeout);
+    const char* env_base = std::getenv("TT_TIME_BASE");
+    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    args.finish();
+
+    tt::dds::Node node{{.name = "tt-bridge", .dds = ctx.dds, .time_base = base}};
+    tt::bridge::BridgeNode bridge(node, options);
+    node.run();
+    return 0;
+  });
+}

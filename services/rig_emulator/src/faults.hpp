@@ -1,0 +1,36 @@
+#pragma once
+// Fault injection of tt-rig-emulator: what goes wrong, on which axis or spring, when (seconds since start).
+// Spec text (command line --fault, or one per line in a --faults file, '#' starts a comment):
+//   refuse@T[+D]      refuse new connections from T (for D seconds; default: for good)
+//   drop@T            close every open connection at T
+//   latency:MS@T[+D]  delay every reply by MS milliseconds from T (for D seconds)
+//   freeze:AXIS@T     the axis's length transducer stops updating (its registers keep their last value)
+//   stick:AXIS@T      the axis's servo valve sticks: the axis stops following its target
+//   break:SPRING@T    spring SPRING (0..2, joins b_i to p_i) breaks: its stiffness goes to 0
+//   hang@T            the controller's cycle stops (heartbeat frozen) while Modbus still answers
+
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace tt::rig_emulator {
+
+struct Fault {
+  enum class Kind { refuse, drop, latency, freeze, stick, break_spring, hang };
+  Kind kind{Kind::drop};
+  int index{0};               ///< axis or spring for freeze, stick, break
+  double latency_s{0.0};      ///< for latency [s]
+  double at_s{0.0};           ///< start, seconds since the emulator started [s]
+  double duration_s{std::numeric_limits<double>::infinity()};  ///< refuse, latency [s]
+  std::string text{};         ///< the spec it came from, for logs
+
+  [[nodiscard]] bool active(double t_s) const { return t_s >= at_s && t_s < at_s + duration_s; }
+};
+
+/// Throws std::invalid_argument naming the spec and what is wrong with it.
+[[nodiscard]] Fault parse_fault(const std::string& spec);
+/// One spec per line; blank lines and '#' comments skipped. Errors name the file and line.
+[[nodiscard]] std::vector<Fault> load_faults(const std::filesystem::path& path);
+
+}  // namespace tt::rig_emulator

@@ -1,0 +1,89 @@
+// tt-rig-emulator: a stand-in for the rig's hydraulic servo controller (DESIGN.md §1), serving the register map
+// of services/bridge/REGISTER_MAP.md over Modbus/TCP on 127.0.0.1, backed by the twin's hydraulic model in
+// real time.
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "controller.hpp"
+#include "server.hpp"
+#include "tt/cli/args.hpp"
+#include "tt/core/mechanism_file.hpp"
+#include "tt/dds/node.hpp"
+#include "tt/dds/shutdown.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: tt-rig-emulator [options]
+
+Emulates the rig's three-axis hydraulic servo controller: a Modbus/TCP server on 127.0.0.1 serving the register
+map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepped in real time. Prints
+"listening 127.0.0.1:PORT" on stdout once it accepts connections.
+
+  --port N            TCP port (default 1502; 0: any free port)
+  --rate HZ           controller cycle rate (default 1000)
+  --mechanism FILE    mechanism file (default: $TT_MECHANISM_FILE, else the paper's rig)
+  --start X,Y,Z       the platform starts at rest in equilibrium at this centroid [m] (default 0,0,0.5)
+  --payload KG        mass carried at the centroid (default 0)
+  --gravity           gravity along -z
+  --following-error M controller following-error bound [m] (default 0.02, for 0.05 s)
+  --fault SPEC        inject a fault (repeatable); SPEC is one of
+                        refuse@T[+D]  drop@T  latency:MS@T[+D]  freeze:AXIS@T  stick:AXIS@T
+                        break:SPRING@T  hang@T        (T, D: seconds since start; AXIS, SPRING: 0..2)
+  --faults FILE       faults from a file, one SPEC per line, '#' comments
+)";
+
+tt::Vec3 parse_vec3(const std::string& name, const std::string& text) {
+  std::istringstream in(text);
+  tt::Vec3 v;
+  char c1 = 0;
+  char c2 = 0;
+  if (!(in >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' || !in.eof() || !v.allFinite())
+    throw std::invalid_argument(name + ": '" + text + "' is not X,Y,Z");
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tt::dds::run_main("tt-rig-emulator", argc, argv, [](tt::dds::MainContext& ctx) {
+    tt::cli::Args args(ctx.args);
+    if (args.help()) {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    tt::rig_emulator::ServerOptions server;
+    const double port = args.number("--port", 1502);
+    if (port < 0 || port > 65535 || port != static_cast<int>(port) || (port > 0 && port < 1024))
+      throw std::invalid_argument("--port: must be 0 or an integer in 1024..65535");
+    server.port = static_cast<int>(port);
+    server.cycle_period = 1.0 / args.positive("--rate", 1000.0);
+    tt::rig_emulator::ControllerOptions controller;
+    const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+    if (const auto file = args.value("--mechanism"))
+      controller.model.mechanism = tt::load_mechanism(*file);
+    else if (env_mechanism != nullptr && *env_mechanism != '\0')
+      controller.model.mechanism = tt::load_mechanism(env_mechanism);
+    controller.model.actuator.model = tt::dynamics::ActuatorModel::hydraulic;
+    controller.model.payload_mass = args.number("--payload", 0.0);
+    if (controller.model.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
+    controller.model.gravity = args.flag("--gravity");
+    controller.r_start_world = parse_vec3("--start", args.string("--start", "0,0,0.5"));
+    controller.following_error_max = args.positive("--following-error", controller.following_error_max);
+    while (const auto spec = args.value("--fault")) server.faults.push_back(tt::rig_emulator::parse_fault(*spec));
+    while (const auto file = args.value("--faults"))
+      for (auto& f : tt::rig_emulator::load_faults(*file)) server.faults.push_back(std::move(f));
+    args.finish();
+
+    tt::rig_emulator::Controller emulated(controller);
+    for (const auto& f : server.faults) ctx.log->info("scheduled fault: {}", f.text);
+    std::atomic<bool> stop{false};
+    const std::size_t id = tt::dds::ShutdownSignal::instance().add([&stop] { stop = true; });
+    tt::rig_emulator::serve(emulated, server, stop);
+    tt::dds::ShutdownSignal::instance().remove(id);
+    ctx.log->info("stopped");
+    return 0;
+  });
+}
