@@ -43,6 +43,7 @@ Writer::Writer(const std::filesystem::path& path, WriterOptions options) : path_
   file_.open(path, std::ios::binary | std::ios::trunc);
   if (!file_) throw McapError("cannot create '" + path.string() + "'");
   write_bytes(ByteView{kMagic, sizeof kMagic});
+  data_crc_ = crc32(ByteView{kMagic, sizeof kMagic});  // the data section CRC covers the file from its first byte
   Bytes body;
   Out out{body};
   out.str(options_.profile);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     options.dds = ctx.dds;
     options.out = args.string("--out", "tt.mcap");
     options.topics = tt::record::split_list(args.string("--topics", ""));
+    (void)tt::record::select_topics(options.topics);  // an unknown name fails before any file is created
     if (auto d = args.value("--duration")) {
       tt::cli::Args one{{"--duration", *d}};
       options.duration = std::chrono::duration_cast<std::chrono::nanoseconds>(

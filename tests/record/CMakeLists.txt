@@ -1,0 +1,34 @@
+# tt-record / tt-replay / tt::mcap tests. Unit (no network): the MCAP library, schemas, stamps, replay plan.
+# DDS (labels dds, replay; domains 50..55): a fake publisher of every type recorded by tt-record, checked with
+# the independent Node reader (tests/record/js, installed by deploy/setup.sh) and replayed back by tt-replay.
+set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
+find_program(TT_NODE_EXE node DOC "Node.js, for the independent MCAP reader of the record tests")
+if(NOT TT_NODE_EXE)
+  message(STATUS "node not found: the record tests skip the independent-reader check")
+  set(TT_NODE_EXE "")
+endif()
+
+add_executable(tt_mcap_test mcap_test.cpp)
+target_link_libraries(tt_mcap_test PRIVATE tt::mcap tt::recording tt::replay_plan tt::test_samples GTest::gtest_main)
+tt_warnings(tt_mcap_test)
+gtest_discover_tests(tt_mcap_test PROPERTIES LABELS unit)
+
+add_executable(tt_record_test record_test.cpp)
+target_sources(tt_record_test PRIVATE process.hpp)
+target_link_libraries(tt_record_test PRIVATE tt::mcap tt::recording tt::dds tt::test_samples nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(tt_record_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
+  "TT_RECORD_EXE=\"$<TARGET_FILE:tt-record>\""
+  "TT_REPLAY_EXE=\"$<TARGET_FILE:tt-replay>\""
+  "TT_NODE=\"${TT_NODE_EXE}\""
+  "TT_RECORD_JS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/js\"")
+add_dependencies(tt_record_test tt-record tt-replay)
+tt_warnings(tt_record_test)
+
+add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55)
+set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_record_shm)
+# One ctest entry for the whole binary: its tests share one recording (made once, in SetUpTestSuite) and its
+# domains, so they must not run as parallel processes.
+add_test(NAME record_replay COMMAND tt_record_test)
+set_tests_properties(record_replay PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 180)

@@ -1,0 +1,376 @@
+// tt-record and tt-replay between real processes (label dds/replay), checked against an independent reader
+// (Foxglove's Node libraries) and against the samples this test published. Domains 50..55.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+#include "sample_values.hpp"
+#include "tt/dds/endpoint.hpp"
+#include "tt/dds/participant.hpp"
+#include "tt/mcap/mcap.hpp"
+#include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/GoalPubSubTypes.h"
+#include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/HealthPubSubTypes.h"
+#include "tt/msgs/IkStatusPubSubTypes.h"
+#include "tt/msgs/RigControlPubSubTypes.h"
+#include "tt/msgs/RigDescriptionPubSubTypes.h"
+#include "tt/msgs/RigStatePubSubTypes.h"
+#include "tt/msgs/SetpointPubSubTypes.h"
+#include "tt/msgs/TwinTruthPubSubTypes.h"
+#include "tt/msgs/topics.hpp"
+#include "tt/record/topics.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using json = nlohmann::json;
+
+// Every topic with its type, RigDescription first.
+using AllTypes = std::tuple<tt::RigDescriptionPubSubType, tt::GoalPubSubType, tt::GoalStatusPubSubType,
+                            tt::SetpointPubSubType, tt::ActuatorCommandPubSubType, tt::IkStatusPubSubType,
+                            tt::RigStatePubSubType, tt::RigControlPubSubType, tt::TwinTruthPubSubType,
+                            tt::HealthPubSubType>;
+constexpr std::size_t kTypes = std::tuple_size_v<AllTypes>;
+constexpr std::size_t kPerTopic = 3;
+
+template <class F> void for_each_type(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (f(std::integral_constant<std::size_t, I>{}, static_cast<std::tuple_element_t<I, AllTypes>*>(nullptr)), ...);
+  }(std::make_index_sequence<kTypes>{});
+}
+
+std::string topic_of(std::size_t i) { return std::string{tt::record::topic_types()[i].topic}; }
+
+// A tuple of endpoints (Writer or Reader), one per topic of AllTypes.
+template <template <class> class Endpoint> auto make_all(tt::dds::Participant& participant) {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::make_tuple(std::make_unique<Endpoint<std::tuple_element_t<I, AllTypes>>>(participant, topic_of(I))...);
+  }(std::make_index_sequence<kTypes>{});
+}
+
+// A sample as JSON for the Node reader: 64-bit integers as decimal strings (JS numbers would round them).
+template <class T> json to_json(const T& value) {
+  using tt::test::is_std_array;
+  using tt::test::is_std_vector;
+  using tt::test::is_struct;
+  if constexpr (is_struct<T>::value) {
+    json o = json::object();
+    tt::test::for_each_field(static_cast<const T*>(nullptr),
+                             [&](const char* member, auto accessor) { o[member] = to_json(accessor(value)); });
+    return o;
+  } else if constexpr (is_std_array<T>::value || is_std_vector<T>::value) {
+    json a = json::array();
+    for (const auto& e : value) a.push_back(to_json(e));
+    return a;
+  } else if constexpr (std::is_enum_v<T>) {
+    return static_cast<std::uint32_t>(value);
+  } else if constexpr (std::is_integral_v<T> && sizeof(T) == 8) {
+    return std::to_string(value);
+  } else {
+    return value;
+  }
+}
+
+fs::path work_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("tt_record_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+tt::dds::DdsOptions dds(int domain) {
+  tt::dds::DdsOptions o;
+  o.profile_file = TT_LOCAL_PROFILE;
+  o.domain_id = domain;
+  return o;
+}
+
+std::vector<std::string> dds_args(int domain) {
+  return {"--profile-file", TT_LOCAL_PROFILE, "--domain", std::to_string(domain)};
+}
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// What the fixture published: per topic, the samples (as written, header filled) and their CDR bytes.
+struct Published {
+  json expected = json::object();
+  std::vector<std::vector<tt::mcap::Bytes>> cdr = std::vector<std::vector<tt::mcap::Bytes>>(kTypes);
+  std::tuple<std::vector<tt::RigDescription>, std::vector<tt::Goal>, std::vector<tt::GoalStatus>,
+             std::vector<tt::Setpoint>, std::vector<tt::ActuatorCommand>, std::vector<tt::IkStatus>,
+             std::vector<tt::RigState>, std::vector<tt::RigControl>, std::vector<tt::TwinTruth>,
+             std::vector<tt::Health>>
+      samples;
+};
+
+class Recording : public ::testing::Test {
+ protected:
+  // One recording for the suite: a fake publisher of every type into tt-record (domain 50). The description
+  // first, then a pause, then kPerTopic samples of every other topic, so a --start of 0.3 s lies in between.
+  static void SetUpTestSuite() {
+    if (!file_.empty()) return;  // BadFile, derived, shares it
+    file_ = work_dir() / "every_type.mcap";
+    tt::test::Process recorder{with({TT_RECORD_EXE, "--out", file_.string(), "--chunk-size", "2048"}, dds_args(50)),
+                               work_dir() / "recorder.log"};
+    tt::dds::Participant participant{dds(50), "tt-record-test-publisher"};
+    auto writers = make_all<tt::dds::Writer>(participant);
+    bool matched = true;
+    std::apply([&](auto&... w) { ((matched = w->wait_for_readers(1, 15s) && matched), ...); }, writers);
+    ASSERT_TRUE(matched) << "tt-record did not match every topic:\n" << recorder.output();
+
+    published_.expected["topics"] = json::object();
+    published_.expected["first_topic"] = topic_of(0);
+    for_each_type([&](auto index, auto* type) {
+      using PubSub = std::remove_pointer_t<decltype(type)>;
+      using T = typename PubSub::type;
+      constexpr std::size_t I = decltype(index)::value;
+      if (I == 1) std::this_thread::sleep_for(600ms);  // the gap the --start test uses
+      auto& writer = *std::get<I>(writers);
+      json list = json::array();
+      const std::size_t count = I == 0 ? 1 : kPerTopic;
+      for (std::size_t k = 0; k < count; ++k) {
+        T sample = tt::test::make_sample<T>(I * 10 + k);
+        // Stamps fall as k rises: a sim-time replay must put them back in order.
+        sample.header().stamp_ns(static_cast<std::int64_t>(1'000'000 * (I + 1) + 100 - k));
+        ASSERT_TRUE(writer.write(sample));  // fills header.seq and writer_id
+        PubSub pubsub;
+        eprosima::fastrtps::rtps::SerializedPayload_t payload{pubsub.getSerializedSizeProvider(&sample)()};
+        ASSERT_TRUE(pubsub.serialize(&sample, &payload));
+        published_.cdr[I].emplace_back(payload.data, payload.data + payload.length);
+        std::get<I>(published_.samples).push_back(sample);
+        list.push_back(to_json(sample));
+        std::this_thread::sleep_for(5ms);
+      }
+      published_.expected["topics"][topic_of(I)] = list;
+      // Fast DDS 2.9's wait_for_acknowledgments does not return on a writer with a lifespan (tt/ik/command)
+      // once the samples expired; the recorder has taken them long before the SIGINT below either way.
+      if (topic_of(I) != tt::topics::kActuatorCommand) EXPECT_TRUE(writer.wait_for_acknowledgments(10s)) << topic_of(I);
+    });
+    std::this_thread::sleep_for(300ms);
+    recorder.signal(SIGINT);
+    auto code = recorder.wait(15s);
+    ASSERT_TRUE(code) << "tt-record did not stop on SIGINT";
+    ASSERT_EQ(*code, 0) << recorder.output();
+    std::ofstream{work_dir() / "expected.json"} << published_.expected.dump(1);
+  }
+
+  static std::pair<int, std::string> node_check(const fs::path& file, bool with_expected = true) {
+    std::vector<std::string> args{TT_NODE, std::string{TT_RECORD_JS_DIR} + "/check_mcap.js", file.string()};
+    if (with_expected) args.push_back((work_dir() / "expected.json").string());
+    return tt::test::run(args, work_dir() / "node.log");
+  }
+  static void require_node() {
+    if (std::string{TT_NODE}.empty()) GTEST_SKIP() << "node is not installed: the independent-reader check is skipped";
+    ASSERT_TRUE(fs::exists(std::string{TT_RECORD_JS_DIR} + "/node_modules/@mcap/core"))
+        << "the reader's npm packages are missing: run deploy/setup.sh (npm ci in tests/record/js)";
+  }
+
+  // Replays `file` with `args` into typed readers of every topic (domain `domain`); returns the exit code and
+  // output, and fills what each topic received.
+  struct Received {
+    std::tuple<std::vector<tt::RigDescription>, std::vector<tt::Goal>, std::vector<tt::GoalStatus>,
+               std::vector<tt::Setpoint>, std::vector<tt::ActuatorCommand>, std::vector<tt::IkStatus>,
+               std::vector<tt::RigState>, std::vector<tt::RigControl>, std::vector<tt::TwinTruth>,
+               std::vector<tt::Health>>
+        samples;
+    int code{-1};
+    std::string output;
+  };
+  static Received replay(const fs::path& file, int domain, std::vector<std::string> extra) {
+    Received got;
+    tt::dds::Participant participant{dds(domain), "tt-replay-test-subscriber"};
+    auto readers = make_all<tt::dds::Reader>(participant);
+    auto args = with({TT_REPLAY_EXE, file.string(), "--wait-readers", "10"}, dds_args(domain));
+    std::tie(got.code, got.output) = tt::test::run(with(args, extra), work_dir() / "replay.log");
+    // The replay waited for acknowledgments before exiting: everything is in the readers' queues.
+    std::this_thread::sleep_for(100ms);
+    for_each_type([&](auto index, auto*) {
+      constexpr std::size_t I = decltype(index)::value;
+      std::get<I>(readers)->take_all([&](const auto& s, const auto&) { std::get<I>(got.samples).push_back(s); });
+    });
+    return got;
+  }
+
+  static inline fs::path file_;
+  static inline Published published_;
+};
+
+TEST_F(Recording, TheIndependentReaderDecodesEveryPublishedValue) {
+  require_node();
+  auto [code, out] = node_check(file_);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("\"messages\":28"), std::string::npos) << out;
+}
+
+TEST_F(Recording, MessagesAreTheBytesThatTravelledDescriptionFirst) {
+  const auto r = tt::mcap::Reader::open(file_);
+  ASSERT_TRUE(r.intact()) << r.problems().front();
+  ASSERT_EQ(r.messages().size(), 1 + (kTypes - 1) * kPerTopic);
+  EXPECT_EQ(r.channels().at(r.messages().front().channel_id).topic, "tt/rig/description");
+  EXPECT_GT(r.chunk_count(), 1U);  // 2 KiB chunks
+  std::vector<std::size_t> seen(kTypes, 0);
+  std::uint64_t previous_log = 0;
+  for (const auto& m : r.messages()) {
+    const std::string& topic = r.channels().at(m.channel_id).topic;
+    std::size_t i = 0;
+    while (topic_of(i) != topic) ++i;
+    ASSERT_LT(seen[i], published_.cdr[i].size()) << topic;
+    // On the wire the payload is padded to a multiple of 4 bytes (RTPS); the recording keeps those bytes.
+    const auto& sent = published_.cdr[i][seen[i]];
+    ASSERT_EQ(m.data.size(), (sent.size() + 3) / 4 * 4) << topic << " #" << seen[i];
+    EXPECT_TRUE(std::equal(sent.begin(), sent.end(), m.data.begin())) << topic << " #" << seen[i];
+    EXPECT_TRUE(std::all_of(m.data.begin() + static_cast<std::ptrdiff_t>(sent.size()), m.data.end(),
+                            [](std::uint8_t b) { return b == 0; }));
+    ++seen[i];
+    EXPECT_GE(m.log_time, previous_log);
+    previous_log = m.log_time;
+    // publish time: the writer's source timestamp, shortly before reception.
+    EXPECT_LE(m.publish_time, m.log_time + 1'000'000U);
+    EXPECT_GT(m.publish_time + 5'000'000'000U, m.log_time);
+  }
+  const auto& state = r.channels().at(6);
+  EXPECT_EQ(state.topic, "tt/rig/state");
+  EXPECT_EQ(state.message_encoding, "cdr");
+  EXPECT_EQ(state.metadata.at("reliability"), "reliable");
+  EXPECT_EQ(r.channels().at(0).metadata.at("durability"), "transient_local");
+  EXPECT_EQ(r.channels().at(8).metadata.at("reliability"), "best_effort");  // tt/twin/truth
+  EXPECT_EQ(r.schemas().at(state.schema_id).name, "tt::RigState");
+  EXPECT_EQ(r.schemas().at(state.schema_id).encoding, "omgidl");
+}
+
+TEST_F(Recording, ReplayPublishesEverySampleAsRecorded) {
+  auto got = replay(file_, 51, {"--rate", "4"});
+  ASSERT_EQ(got.code, 0) << got.output;
+  for_each_type([&](auto index, auto*) {
+    constexpr std::size_t I = decltype(index)::value;
+    const auto& sent = std::get<I>(published_.samples);
+    // A keyed topic (tt/plan/goal_status) is taken instance by instance: compare in writer order (seq).
+    auto received = std::get<I>(got.samples);
+    std::sort(received.begin(), received.end(),
+              [](const auto& a, const auto& b) { return a.header().seq() < b.header().seq(); });
+    ASSERT_EQ(received.size(), sent.size()) << topic_of(I);
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      auto d = tt::test::differences(sent[k], received[k]);
+      EXPECT_TRUE(d.empty()) << topic_of(I) << " #" << k << ": " << d.front();
+    }
+  });
+}
+
+TEST_F(Recording, ReplayFromAnOffsetRedeliversTheDescriptionOnly) {
+  auto got = replay(file_, 52, {"--start", "0.3"});
+  ASSERT_EQ(got.code, 0) << got.output;
+  ASSERT_EQ(std::get<0>(got.samples).size(), 1U) << "the transient-local description before the offset";
+  EXPECT_TRUE(tt::test::differences(std::get<0>(published_.samples)[0], std::get<0>(got.samples)[0]).empty());
+  EXPECT_EQ(std::get<6>(got.samples).size(), kPerTopic);
+  // --duration cuts the end: 0.3 s start + 0.1 s leaves only the first topics after the pause.
+  auto cut = replay(file_, 53, {"--start", "0.3", "--duration", "0.32"});
+  ASSERT_EQ(cut.code, 0) << cut.output;
+  EXPECT_EQ(std::get<1>(cut.samples).size(), kPerTopic);       // tt/plan/goal right after the pause
+  EXPECT_LT(std::get<9>(cut.samples).size(), kPerTopic);       // tt/health, last, left out
+}
+
+TEST_F(Recording, SimTimeReplayIsInStampOrder) {
+  auto got = replay(file_, 54, {"--sim-time"});
+  ASSERT_EQ(got.code, 0) << got.output;
+  const auto& states = std::get<6>(got.samples);
+  ASSERT_EQ(states.size(), kPerTopic);
+  // Published with falling stamps; replayed by stamp: rising.
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    EXPECT_LT(states[k - 1].header().stamp_ns(), states[k].header().stamp_ns());
+  }
+}
+
+// Bad files: each one gives a clear message and a non-zero exit from both tt-replay and the Node reader.
+class BadFile : public Recording {
+ protected:
+  static fs::path make(const std::string& name, const std::function<void(tt::mcap::Bytes&)>& damage) {
+    std::ifstream in{file_, std::ios::binary};
+    tt::mcap::Bytes bytes{std::istreambuf_iterator<char>{in}, std::istreambuf_iterator<char>{}};
+    damage(bytes);
+    fs::path p = work_dir() / name;
+    std::ofstream{p, std::ios::binary}.write(reinterpret_cast<const char*>(bytes.data()),
+                                             static_cast<std::streamsize>(bytes.size()));
+    return p;
+  }
+};
+
+TEST_F(BadFile, TruncatedIsReportedAndTheIntactPartReplayed) {
+  const auto r = tt::mcap::Reader::open(file_);
+  const std::uint64_t cut = r.chunk_indexes().at(1).chunk_start_offset + r.chunk_indexes().at(1).chunk_length + 20;
+  fs::path p = make("truncated.mcap", [&](auto& b) { b.resize(cut); });
+  auto got = replay(p, 55, {"--rate", "8"});
+  EXPECT_EQ(got.code, 2) << got.output;
+  EXPECT_NE(got.output.find("truncated"), std::string::npos) << got.output;
+  EXPECT_EQ(std::get<0>(got.samples).size(), 1U) << "the description is in the intact part";
+  if (!std::string{TT_NODE}.empty()) {
+    auto [code, out] = node_check(p, false);
+    EXPECT_EQ(code, 2) << out;
+  }
+}
+
+TEST_F(BadFile, BadCrcNotMcapAndUnknownSchemaGiveAClearMessage) {
+  const auto r = tt::mcap::Reader::open(file_);
+  const auto& chunk = r.chunk_indexes().at(0);
+  fs::path crc = make("bad_crc.mcap", [&](auto& b) { b[chunk.chunk_start_offset + chunk.chunk_length - 10] ^= 0x10; });
+  auto [crc_code, crc_out] = tt::test::run(with({TT_REPLAY_EXE, crc.string(), "--wait-readers", "0"}, dds_args(55)),
+                                           work_dir() / "bad.log");
+  EXPECT_EQ(crc_code, 2) << crc_out;
+  EXPECT_NE(crc_out.find("CRC"), std::string::npos) << crc_out;
+
+  fs::path text = work_dir() / "not_mcap.mcap";
+  std::ofstream{text} << "this is not a recording\n";
+  auto [text_code, text_out] = tt::test::run(with({TT_REPLAY_EXE, text.string()}, dds_args(55)), work_dir() / "bad.log");
+  EXPECT_EQ(text_code, 1) << text_out;
+  EXPECT_NE(text_out.find("not an MCAP file"), std::string::npos) << text_out;
+
+  fs::path unknown = work_dir() / "unknown_schema.mcap";
+  {
+    tt::mcap::Writer w{unknown, {}};
+    auto s = w.add_schema("acme::Widget", "omgidl", "module acme { struct Widget { long x; }; };");
+    auto c = w.add_channel(s, "acme/widget", "cdr", {});
+    const std::uint8_t cdr[8] = {0, 1, 0, 0, 7, 0, 0, 0};
+    w.write(c, 1, 1, cdr);
+    w.close();
+  }
+  auto [u_code, u_out] = tt::test::run(with({TT_REPLAY_EXE, unknown.string(), "--wait-readers", "0"}, dds_args(55)),
+                                       work_dir() / "bad.log");
+  EXPECT_EQ(u_code, 2) << u_out;
+  EXPECT_NE(u_out.find("unknown schema 'acme::Widget'"), std::string::npos) << u_out;
+
+  auto [missing_code, missing_out] =
+      tt::test::run(with({TT_REPLAY_EXE, (work_dir() / "nope.mcap").string()}, dds_args(55)), work_dir() / "bad.log");
+  EXPECT_EQ(missing_code, 1) << missing_out;
+  EXPECT_NE(missing_out.find("cannot open"), std::string::npos) << missing_out;
+
+  if (!std::string{TT_NODE}.empty()) {
+    EXPECT_EQ(node_check(crc, false).first, 2);
+    EXPECT_EQ(node_check(text, false).first, 2);
+  }
+}
+
+TEST(RecordCli, BadOptionsAreRefusedWithAMessage) {
+  const fs::path log = work_dir() / "cli.log";
+  auto [c1, o1] = tt::test::run({TT_RECORD_EXE, "--compression", "gzip", "--domain", "55"}, log);
+  EXPECT_EQ(c1, 1);
+  EXPECT_NE(o1.find("unknown compression"), std::string::npos) << o1;
+  auto [c2, o2] = tt::test::run({TT_RECORD_EXE, "--topics", "tt/rig/stat", "--domain", "55"}, log);
+  EXPECT_EQ(c2, 1);
+  EXPECT_NE(o2.find("unknown topic 'tt/rig/stat'"), std::string::npos) << o2;
+  auto [c3, o3] = tt::test::run({TT_REPLAY_EXE, "--rate", "0"}, log);
+  EXPECT_EQ(c3, 1);
+  EXPECT_NE(o3.find("no recording given"), std::string::npos) << o3;
+}
+
+}  // namespace
