@@ -1,0 +1,230 @@
+// The bridge's cycle logic without network or DDS: lifecycle, the twin's safety rules, supervision of the
+// controller. The controller side is a synthetic status consistent with the unloaded statics (f = k l).
+#include <gtest/gtest.h>
+
+#include "bridge_core.hpp"
+
+namespace mm = tt::modbus_map;
+using tt::bridge::BridgeConfig;
+using tt::bridge::BridgeCore;
+
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+/// A status at rest at the lengths of the centroid (0, 0, 0.5) with forces k l from the pressures, the length
+/// dithered by `dither` counts (a live transducer).
+mm::Result<mm::ControllerStatus> status_at_rest(std::uint16_t heartbeat, int dither = 0) {
+  const tt::Mechanism mech = tt::paper_mechanism();
+  const tt::Vec3 l = tt::inverse_kinematics(mech, tt::Vec3(0, 0, 0.5)).length;
+  const tt::dynamics::HydraulicParams h;
+  mm::ControllerStatus s;
+  s.heartbeat = heartbeat;
+  for (int i = 0; i < 3; ++i) {
+    auto& a = s.axis[static_cast<std::size_t>(i)];
+    a.length = std::round(l[i] * 1e6) * 1e-6 + dither * 1e-6;
+    a.pressure_b = 2.5e6;
+    a.pressure_a = (mech.k * l[i] + a.pressure_b * h.area_b()) / h.area_a();
+  }
+  return {s, {}};
+}
+
+tt::ActuatorCommand command(std::uint64_t seq, double length, double rate) {
+  tt::ActuatorCommand c;
+  c.header().seq(seq);
+  c.length_commanded({length, length, length});
+  c.length_rate_commanded({rate, rate, rate});
+  c.force_feedforward({84.0, 84.0, 84.0});
+  return c;
+}
+
+std::uint16_t control_of(const mm::HoldingImage& image, int axis) {
+  return image[static_cast<std::size_t>(mm::kCommandBase + axis * mm::kCommandStride + mm::kCmdControlWord)];
+}
+
+double target_of(const mm::HoldingImage& image, int axis) {
+  return mm::get_i32(image, mm::kCommandBase + axis * mm::kCommandStride + mm::kCmdTargetLength) * 1e-6;
+}
+
+/// Runs cycles every 2 ms from t_ns up to t_ns + duration, heartbeat and dither alive; returns the last output.
+tt::bridge::CycleOutput run(BridgeCore& core, std::int64_t& t_ns, std::uint16_t& hb, std::int64_t duration_ns) {
+  tt::bridge::CycleOutput out;
+  for (const std::int64_t end = t_ns + duration_ns; t_ns < end; t_ns += 2 * kMs) {
+    ++hb;
+    out = core.cycle(t_ns, t_ns, status_at_rest(hb, hb % 2));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(BridgeCore, UnconfiguredPublishesNothingAndWritesNothing) {
+  BridgeCore core(BridgeConfig{});
+  const auto out = core.cycle(0, 0, {std::nullopt, "connect: refused"});
+  EXPECT_FALSE(out.state.has_value());
+  EXPECT_FALSE(out.write.has_value());
+  EXPECT_FALSE(core.configured());
+}
+
+TEST(BridgeCore, InactiveRefusesCommandsAndKeepsAxesDisabled) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  auto out = run(core, t, hb, 10 * kMs);
+  ASSERT_TRUE(out.state);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_DISABLED);
+  EXPECT_TRUE(out.state->pose_valid());
+  EXPECT_NEAR(out.state->position_estimate_base()[2], 0.5, 1e-5);
+  EXPECT_FALSE(core.on_command(command(5, 0.9, 0.1), t));
+  out = run(core, t, hb, 10 * kMs);
+  ASSERT_TRUE(out.write);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(control_of(*out.write, i), 0) << "a disabled rig never enables an axis";
+    EXPECT_NEAR(target_of(*out.write, i), out.state->length_measured()[static_cast<std::size_t>(i)], 2e-6);
+  }
+  EXPECT_EQ(out.state->last_command_seq(), 0U);
+  EXPECT_EQ(core.commands_written(), 0);
+}
+
+TEST(BridgeCore, ActiveWritesTheCommandClampedToTheStroke) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  EXPECT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+  ASSERT_TRUE(core.on_command(command(42, 0.3, 0.0), t));  // below the 0.5 m stroke end
+  const auto out = run(core, t, hb, 4 * kMs);
+  ASSERT_TRUE(out.write && out.state);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(control_of(*out.write, i), mm::kControlEnable);
+    EXPECT_DOUBLE_EQ(target_of(*out.write, i), 0.5);
+  }
+  EXPECT_TRUE(out.state->clamped());
+  EXPECT_EQ(out.state->last_command_seq(), 42U);
+}
+
+TEST(BridgeCore, CommandTimeoutFaultsOnlyWhenTheLastCommandMoves) {
+  BridgeConfig config;
+  config.command_timeout = 0.05;
+  BridgeCore core(config);
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  core.on_command(command(1, 0.85, 0.0), t);
+  auto out = run(core, t, hb, 500 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED) << "a stream may end at rest";
+  core.on_command(command(2, 0.85, 1e-3), t);
+  out = run(core, t, hb, 40 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED);
+  out = run(core, t, hb, 20 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_COMMAND_TIMEOUT);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), 0) << "fault: axes disabled, controller holds";
+  EXPECT_FALSE(core.on_command(command(3, 0.85, 0.0), t));
+}
+
+TEST(BridgeCore, ConnectionLossFaultsAndOnlyResetLeavesIt) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  const long written = (run(core, t, hb, 10 * kMs), core.commands_written());
+  auto out = core.cycle(t, t, {std::nullopt, "read: Connection reset by peer"});
+  ASSERT_TRUE(out.state);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_COMMUNICATION);
+  EXPECT_FALSE(out.state->pose_valid());
+  EXPECT_FALSE(out.write);
+  out = run(core, t, hb, 100 * kMs);  // reconnected
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT) << "a reconnect is no reset";
+  EXPECT_NE(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+  EXPECT_EQ(core.commands_written(), written) << "no command written after the fault";
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), 0);
+  core.on_request(tt::RIG_REQUEST_RESET, t);
+  out = run(core, t, hb, 4 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_DISABLED);
+  EXPECT_EQ(control_of(*out.write, 0), mm::kControlReset);
+  EXPECT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+  out = run(core, t, hb, 40 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED);
+}
+
+TEST(BridgeCore, StaleHeartbeatFaultsWithinTheTimeout) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  tt::bridge::CycleOutput out;
+  std::int64_t faulted_after = -1;
+  for (int k = 0; k < 100 && faulted_after < 0; ++k, t += 2 * kMs) {
+    out = core.cycle(t, t, status_at_rest(hb, k % 2));  // heartbeat no longer counts
+    if (out.state->mode() == tt::RIG_MODE_FAULT) faulted_after = 2 * (k + 1);  // ms since the last change
+  }
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_CONTROLLER);
+  EXPECT_GT(faulted_after, 50);
+  EXPECT_LE(faulted_after, 54);
+}
+
+TEST(BridgeCore, FrozenTransducerFaults) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  tt::bridge::CycleOutput out;
+  for (int k = 0; k < 150; ++k, t += 2 * kMs) out = core.cycle(t, t, status_at_rest(++hb, 0));
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_CONTROLLER);
+  EXPECT_NE(out.state->fault_text().find("frozen"), std::string::npos) << out.state->fault_text();
+}
+
+TEST(BridgeCore, ForcesAtRestThatDisagreeWithTheMechanismFault) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  tt::bridge::CycleOutput out;
+  for (int k = 0; k < 100; ++k, t += 2 * kMs) {
+    auto s = status_at_rest(++hb, k % 2);
+    s.value->axis[1].pressure_a += 30.0 / tt::dynamics::HydraulicParams{}.area_a();  // +30 N on actuator 1
+    out = core.cycle(t, t, s);
+  }
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT);
+}
+
+TEST(BridgeCore, RejectedRegisterValueFaultsWithoutMotion) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  core.on_command(command(9, 0.9, 0.0), t);
+  run(core, t, hb, 4 * kMs);
+  const long written = core.commands_written();
+  mm::InputImage raw = *mm::encode_status(*status_at_rest(++hb).value).value;
+  mm::put_i32(raw, mm::kStatusBase + mm::kStLength, 3'000'000);  // 3 m: outside the stroke
+  mm::Result<mm::ControllerStatus> decoded = mm::decode_status(raw, core.range());
+  ASSERT_FALSE(decoded.ok());
+  decoded.error = std::string(tt::bridge::kRejectedPrefix) + decoded.error;
+  auto out = core.cycle(t, t, decoded);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_CONTROLLER);
+  out = run(core, t, hb, 10 * kMs);
+  EXPECT_EQ(core.commands_written(), written);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), 0);
+}
+
+TEST(BridgeCore, EstopHoldsAndSetsTheEstopBit) {
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  core.on_request(tt::RIG_REQUEST_ESTOP, t);
+  const auto out = run(core, t, hb, 4 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ESTOP);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), mm::kControlEstop);
+}

@@ -1,0 +1,158 @@
+// The emulated servo controller (tt-rig-emulator's core) driven through register images, against the hydraulic
+// twin model's own answers: holding, following, refusing, and the injected faults.
+#include <gtest/gtest.h>
+
+#include "controller.hpp"
+#include "faults.hpp"
+
+namespace mm = tt::modbus_map;
+using tt::rig_emulator::Controller;
+using tt::rig_emulator::ControllerOptions;
+
+namespace {
+
+ControllerOptions hydraulic_options() {
+  ControllerOptions o;
+  o.model.actuator.model = tt::dynamics::ActuatorModel::hydraulic;
+  return o;
+}
+
+mm::HoldingImage command_image(std::uint16_t heartbeat, const tt::Vec3& length, std::uint16_t control) {
+  mm::HostCommand c;
+  c.host_heartbeat = heartbeat;
+  for (int i = 0; i < 3; ++i) {
+    c.axis[static_cast<std::size_t>(i)].length_target = length[i];
+    c.axis[static_cast<std::size_t>(i)].control = control;
+  }
+  return *mm::encode_command(c, mm::AxisRange{}).value;
+}
+
+/// Steps the controller at 1 kHz for `duration` with a fixed image, heartbeat counting; returns the decoded status.
+mm::ControllerStatus run(Controller& c, double& t, double duration, const tt::Vec3& length, std::uint16_t control) {
+  mm::InputImage image{};
+  for (const double end = t + duration; t < end - 1e-12;) {
+    t += 1e-3;
+    image = c.step(t, command_image(static_cast<std::uint16_t>(t * 1000), length, control));
+  }
+  mm::AxisRange wide;
+  wide.measured_margin = 1.0;
+  return *mm::decode_status(image, wide).value;
+}
+
+tt::Vec3 lengths(const mm::ControllerStatus& s) {
+  return {s.axis[0].length, s.axis[1].length, s.axis[2].length};
+}
+
+}  // namespace
+
+TEST(RigEmulator, DisabledAxesHoldWhateverTheTarget) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  const tt::Vec3 later = lengths(run(c, t, 0.3, tt::Vec3::Constant(0.6), 0));
+  EXPECT_LT((later - start).cwiseAbs().maxCoeff(), 5e-6);
+  EXPECT_FALSE(c.enabled(0));
+  EXPECT_EQ(c.applied_commands(), 0);
+}
+
+TEST(RigEmulator, EnabledAxesFollowATargetAndReportForcesFromPressures) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  const tt::Vec3 target = start + tt::Vec3(0.005, -0.003, 0.002);
+  const mm::ControllerStatus s = run(c, t, 0.5, target, mm::kControlEnable);
+  EXPECT_TRUE(c.enabled(1));
+  EXPECT_LT((lengths(s) - target).cwiseAbs().maxCoeff(), 2e-4);
+  EXPECT_EQ(s.axis[0].status, mm::kStatusEnabled);
+  // Registers against the model itself.
+  const tt::dynamics::Sample truth = c.simulator().sample();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(s.axis[static_cast<std::size_t>(i)].pressure_a, truth.pressure_a[i], 1.0);
+    EXPECT_NEAR(s.axis[static_cast<std::size_t>(i)].length, truth.length[i], 1.5e-6);
+  }
+}
+
+TEST(RigEmulator, EnablingNeedsARisingEdgeAfterAReset) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.01, start, mm::kControlEnable);
+  run(c, t, 0.01, start, mm::kControlEnable | mm::kControlEstop);
+  EXPECT_EQ(c.fault(0), mm::FaultCode::estop);
+  run(c, t, 0.01, start, mm::kControlEnable | mm::kControlReset);
+  EXPECT_EQ(c.fault(0), mm::FaultCode::none);
+  run(c, t, 0.05, start, mm::kControlEnable);
+  EXPECT_FALSE(c.enabled(0)) << "ENABLE held through the reset must not re-enable the axis";
+  run(c, t, 0.01, start, 0);
+  run(c, t, 0.01, start, mm::kControlEnable);
+  EXPECT_TRUE(c.enabled(0));
+}
+
+TEST(RigEmulator, AnOutOfRangeCommandFaultsAndIsNeverApplied) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.01, start, mm::kControlEnable);
+  mm::HoldingImage bad = command_image(1, start, mm::kControlEnable);
+  mm::put_i32(bad, mm::kCommandBase + mm::kCmdTargetLength, 1'500'000);  // 1.5 m, beyond the stroke
+  for (int k = 0; k < 300; ++k) {
+    bad[mm::kHostHeartbeat] = static_cast<std::uint16_t>(k);
+    t += 1e-3;
+    (void)c.step(t, bad);
+  }
+  EXPECT_EQ(c.fault(0), mm::FaultCode::command_rejected);
+  EXPECT_LT((c.simulator().sample().length - start).cwiseAbs().maxCoeff(), 5e-5);
+}
+
+TEST(RigEmulator, HostWatchdogFaultsAFrozenHost) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.01, start, mm::kControlEnable);
+  const mm::HoldingImage frozen = command_image(3, start, mm::kControlEnable);
+  for (int k = 0; k < 150; ++k) (void)c.step(t += 1e-3, frozen);
+  EXPECT_EQ(c.fault(2), mm::FaultCode::host_watchdog);
+}
+
+TEST(RigEmulator, FrozenSensorKeepsItsRegistersWhileTheAxisMoves) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.01, start, mm::kControlEnable);
+  c.freeze_sensor(1);
+  const mm::ControllerStatus a = run(c, t, 0.01, start, mm::kControlEnable);
+  const mm::ControllerStatus b = run(c, t, 0.3, start + tt::Vec3::Constant(0.01), mm::kControlEnable);
+  EXPECT_EQ(a.axis[1].length, b.axis[1].length);
+  EXPECT_GT(c.simulator().sample().length[1] - a.axis[1].length, 0.008);
+  EXPECT_GT(b.axis[0].length - a.axis[0].length, 0.008);
+}
+
+TEST(RigEmulator, BrokenSpringChangesTheForcesAtRest) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  const tt::Vec3 before = c.simulator().sample().force;
+  c.break_spring(0);
+  run(c, t, 0.5, start, 0);
+  const tt::Vec3 after = c.simulator().sample().force;
+  EXPECT_EQ(c.simulator().model().spring_stiffness_scale, tt::Vec3(0, 1, 1));
+  EXPECT_GT((after - before).cwiseAbs().maxCoeff(), 15.0) << after.transpose() << " vs " << before.transpose();
+}
+
+TEST(RigEmulatorFaults, SpecsParseAndBadOnesAreRefusedWithTheirText) {
+  using tt::rig_emulator::Fault;
+  const Fault f = tt::rig_emulator::parse_fault("latency:30@1.5+2");
+  EXPECT_EQ(f.kind, Fault::Kind::latency);
+  EXPECT_DOUBLE_EQ(f.latency_s, 0.03);
+  EXPECT_TRUE(f.active(2.0));
+  EXPECT_FALSE(f.active(3.6));
+  EXPECT_EQ(tt::rig_emulator::parse_fault("break:2@0").index, 2);
+  for (const char* bad : {"break:3@1", "freeze@1", "drop@x", "drop@1+2", "melt@1", "refuse", "stick:1@-1"}) {
+    try {
+      (void)tt::rig_emulator::parse_fault(bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
