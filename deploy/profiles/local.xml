@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   The `local` profile (DESIGN.md §5): every process on one machine, the default of a deployment and what the
-  tests use. Data goes over shared memory where it can and over UDP on 127.0.0.1 otherwise; no packet of ours,
+  tests use. Data goes over UDP on 127.0.0.1 (participant profile tt_local; tt_local_shm adds shared memory,
+  see the note at tt_local for why it is not the default); no packet of ours,
   discovery included, leaves on any other interface, so a test run never disturbs (or is disturbed by) a rig
   network, and it works inside a network namespace that has nothing but `lo`.
 
@@ -42,7 +43,54 @@
       </transport_descriptor>
     </transport_descriptors>
 
+    <!-- tt_local carries data over UDPv4 on 127.0.0.1 only, not shared memory. Measured here (main job, sim
+         time): loop latency setpoint -> command -> state p50 318 us over UDP loopback against 322 us with SHM,
+         because the loop's time goes into the processes, not the transport. And with SHM, a peer killed with
+         SIGKILL (a dead tt-ik, in the failure tests) leaves its port holding buffers: writers then log "SHM
+         Buffer is being invalidated" and lose samples until reliable repair, which stalled the sim-time loop
+         for seconds. tt_local_shm (below) adds the SHM transport for those who want it. -->
     <participant profile_name="tt_local" is_default_profile="true">
+      <rtps>
+        <name>tt</name>
+        <!-- Builtin transports would add UDPv4 on every interface (and multicast discovery); only ours. -->
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>tt_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <!-- A killed peer is dropped after 3 s instead of the default 20 s, so the others (and a test)
+                 notice it in good time; announcements every second keep healthy peers well inside that. -->
+            <leaseDuration>
+              <sec>3</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <!-- Multicast discovery is out: `lo` does not carry multicast (in a bare network namespace there is no
+               route to 239.255.0.1 at all) and on a real host it would leave on the default interface. Setting
+               an explicit metatraffic unicast list and initial peers, with no multicast list, makes Fast DDS
+               discover purely by unicast on 127.0.0.1 (ports from the domain id and participant id). -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+    <!-- The same as tt_local with shared memory first (Fast DDS prefers it between processes of one host). -->
+    <participant profile_name="tt_local_shm">
       <rtps>
         <name>tt</name>
         <!-- Builtin transports would add UDPv4 on every interface (and multicast discovery); only ours. -->

@@ -38,10 +38,11 @@ class LocalProfile : public ::testing::Test {
   tt::dds::Participant participant_{local_options(), "tt-profile-test"};
 };
 
-TEST_F(LocalProfile, ParticipantUsesOnlyLoopbackUdpAndSharedMemory) {
+// tt_local: UDPv4 on loopback only (deploy/profiles/local.xml says why not shared memory by default).
+TEST_F(LocalProfile, ParticipantUsesOnlyLoopbackUdp) {
   const auto qos = participant_.native().get_qos();
   EXPECT_FALSE(qos.transport().use_builtin_transports);
-  ASSERT_EQ(qos.transport().user_transports.size(), 2U);
+  ASSERT_EQ(qos.transport().user_transports.size(), 1U);
   const auto& builtin = qos.wire_protocol().builtin;
   EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
   ASSERT_FALSE(builtin.initialPeersList.empty());
@@ -52,6 +53,18 @@ TEST_F(LocalProfile, ParticipantUsesOnlyLoopbackUdpAndSharedMemory) {
     EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(locator), "127.0.0.1");
   }
   EXPECT_EQ(qos.name().to_string(), "tt-profile-test");
+}
+
+TEST(LocalShmProfile, ParticipantAddsSharedMemoryToLoopbackUdp) {
+  tt::dds::DdsOptions options = local_options();
+  options.profile = "tt_local_shm";
+  tt::dds::Participant participant{options, "tt-profile-test-shm"};
+  const auto qos = participant.native().get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  EXPECT_EQ(qos.transport().user_transports.size(), 2U);
+  for (const auto& locator : qos.wire_protocol().builtin.initialPeersList)
+    EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(locator), "127.0.0.1");
+  EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());
 }
 
 TEST_F(LocalProfile, RigDescriptionIsReliableTransientLocalKeepLastOne) {

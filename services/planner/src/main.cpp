@@ -19,6 +19,7 @@ A goal that arrives while another executes is rejected (cancel first).
   --rig-timeout S         rig silence that aborts a goal (default 0.5)
   --speed-max M/S         centroid speed of lead-ins and moves without a duration (default 0.25)
   --acceleration-max M/S2 their acceleration (default 1.5)
+  --stall-timeout S       sim time: abort when the loop stalls this long (default 5)
   --time-base wall|sim    default: $TT_TIME_BASE, else wall. In sim time setpoints advance in lockstep with the
                           rig's states.
 )";
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     options.runner.control_period_ns = static_cast<std::int64_t>(1e9 / rate);
     options.runner.tracking_bound = args.positive("--tracking-bound", 0.05);
     options.rig_timeout = args.positive("--rig-timeout", 0.5);
+    options.stall_timeout = args.positive("--stall-timeout", 5.0);
     options.runner.limits.speed_max = args.positive("--speed-max", 0.25);
     options.runner.limits.acceleration_max = args.positive("--acceleration-max", 1.5);
     const char* env_base = std::getenv("TT_TIME_BASE");

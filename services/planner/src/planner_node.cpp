@@ -151,6 +151,8 @@ void PlannerNode::publish_setpoint(std::int64_t stamp_ns) {
     tt::Setpoint sample = convert::setpoint_from(*out);
     setpoints_.write(sample);
     last_setpoint_stamp_ns_ = stamp_ns;
+    outstanding_ = sample;
+    outstanding_since_steady_ns_ = outstanding_sent_steady_ns_ = dds::steady_now_ns();
   }
   awaiting_rig_ = out.has_value() && runner_.busy();
   if (const auto finished = runner_.take_finished()) {
@@ -167,6 +169,23 @@ void PlannerNode::on_tick() {
 void PlannerNode::on_watchdog() {
   if (!runner_.busy()) return;
   const std::int64_t steady = dds::steady_now_ns();
+  // Sim time moves only when the loop turns: a setpoint nobody answered (tt-ik still starting, or gone) is sent
+  // again, and a loop that stays stalled aborts the goal rather than waiting forever.
+  if (node_.clock().base() == dds::TimeBase::sim && awaiting_rig_ && outstanding_) {
+    const double stalled = static_cast<double>(steady - outstanding_since_steady_ns_) * 1e-9;
+    if (stalled > options_.stall_timeout) {
+      char reason[160];
+      std::snprintf(reason, sizeof reason, "the loop stalled: no rig state for the setpoint at stamp %lld within %.1f s (is tt-ik running?)",
+                    static_cast<long long>(outstanding_->header().stamp_ns()), options_.stall_timeout);
+      if (const auto u = runner_.abort(reason)) publish(*u);
+      awaiting_rig_ = false;
+      return;
+    }
+    if (steady - outstanding_sent_steady_ns_ >= seconds_to_ns(options_.resend_period)) {
+      setpoints_.write(*outstanding_);
+      outstanding_sent_steady_ns_ = steady;
+    }
+  }
   const double silent = static_cast<double>(steady - last_state_steady_ns_) * 1e-9;
   if (silent > options_.rig_timeout) {
     char reason[128];

@@ -20,6 +20,8 @@ struct PlannerOptions {
   planning::RunnerOptions runner{};
   double rig_timeout{0.5};        ///< no RigState for this long (steady clock) aborts a goal [s]
   double progress_period{0.1};    ///< GoalStatus progress updates [s]
+  double resend_period{0.1};      ///< sim time: a setpoint whose state has not come back is sent again [s]
+  double stall_timeout{5.0};      ///< sim time: no state for the outstanding setpoint this long aborts [s]
 };
 
 class PlannerNode {
@@ -51,6 +53,9 @@ class PlannerNode {
   std::int64_t last_state_steady_ns_{0};
   std::int64_t last_setpoint_stamp_ns_{0};   ///< sim time: the next setpoint waits for a state at this stamp
   bool awaiting_rig_{false};                 ///< sim time: a setpoint is out and its state not back yet
+  std::optional<tt::Setpoint> outstanding_;  ///< sim time: that setpoint, to send again
+  std::int64_t outstanding_since_steady_ns_{0};
+  std::int64_t outstanding_sent_steady_ns_{0};
   std::int64_t last_progress_steady_ns_{0};
 };
 
