@@ -24,6 +24,30 @@ dynamics::ActuatorModel from_msg(tt::ActuatorModel model) {
   throw std::invalid_argument("RigDescription.actuator_model: unknown value " + std::to_string(static_cast<int>(model)));
 }
 
+// dynamics::HydraulicParams and feedforward::HydraulicAxis describe the same cylinder with the same member
+// names. The message carries the valve coefficient K_v, the models their no-load speed (K_v is linear in it);
+// coulomb_speed and pressure_smoothing are not on the wire and keep the models' defaults.
+template <class Cylinder> Cylinder cylinder_from(const tt::HydraulicParameters& p, Cylinder h) {
+  h.bore_diameter = p.bore_diameter();
+  h.rod_diameter = p.rod_diameter();
+  h.dead_volume = p.dead_volume();
+  h.bulk_modulus = p.bulk_modulus();
+  h.supply_pressure = p.supply_pressure();
+  h.tank_pressure = p.tank_pressure();
+  h.spool_time_constant = p.spool_time_constant();
+  h.position_gain = p.position_gain();
+  h.feedforward_gain = p.feedforward_gain();
+  h.viscous_friction = p.viscous_friction();
+  h.coulomb_friction = p.coulomb_friction();
+  Cylinder unit = h;
+  unit.no_load_speed = 1.0;
+  const double k_v_per_speed = unit.valve_coefficient();
+  if (!(std::isfinite(p.valve_gain()) && p.valve_gain() > 0.0 && std::isfinite(k_v_per_speed) && k_v_per_speed > 0.0))
+    throw std::invalid_argument("RigDescription.hydraulic.valve_gain must be positive (and the cylinder valid)");
+  h.no_load_speed = p.valve_gain() / k_v_per_speed;
+  return h;
+}
+
 }  // namespace
 
 tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend, const std::string& version,
@@ -106,22 +130,8 @@ dynamics::Model dynamics_model_from(const tt::RigDescription& d) {
   model.actuator.model = from_msg(d.actuator_model());
   model.actuator.servo.k_a = d.servo().stiffness();
   model.actuator.servo.c_a = d.servo().damping();
-  dynamics::HydraulicParams& h = model.actuator.hydraulic;
-  const tt::HydraulicParameters& p = d.hydraulic();
-  h.bore_diameter = p.bore_diameter();
-  h.rod_diameter = p.rod_diameter();
-  h.dead_volume = p.dead_volume();
-  h.bulk_modulus = p.bulk_modulus();
-  h.supply_pressure = p.supply_pressure();
-  h.tank_pressure = p.tank_pressure();
-  h.spool_time_constant = p.spool_time_constant();
-  h.position_gain = p.position_gain();
-  h.feedforward_gain = p.feedforward_gain();
-  h.viscous_friction = p.viscous_friction();
-  h.coulomb_friction = p.coulomb_friction();
-  // The message carries the valve coefficient; the model is parametrised by the no-load speed it implies.
-  const double K_v_unit = dynamics::HydraulicParams{h}.valve_coefficient() / h.no_load_speed;
-  if (K_v_unit > 0 && p.valve_gain() > 0) h.no_load_speed = p.valve_gain() / K_v_unit;
+  if (model.actuator.model == dynamics::ActuatorModel::hydraulic)
+    model.actuator.hydraulic = cylinder_from(d.hydraulic(), model.actuator.hydraulic);
   dynamics::validate(model);
   return model;
 }
@@ -144,28 +154,7 @@ feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& d
       break;
     case tt::ACTUATOR_MODEL_HYDRAULIC: {
       model.actuator = feedforward::ActuatorKind::hydraulic;
-      feedforward::HydraulicAxis& h = model.hydraulic;
-      const tt::HydraulicParameters& p = d.hydraulic();
-      h.bore_diameter = p.bore_diameter();
-      h.rod_diameter = p.rod_diameter();
-      h.dead_volume = p.dead_volume();
-      h.bulk_modulus = p.bulk_modulus();
-      h.supply_pressure = p.supply_pressure();
-      h.tank_pressure = p.tank_pressure();
-      h.spool_time_constant = p.spool_time_constant();
-      h.position_gain = p.position_gain();
-      h.feedforward_gain = p.feedforward_gain();
-      h.viscous_friction = p.viscous_friction();
-      h.coulomb_friction = p.coulomb_friction();
-      // The message carries the valve coefficient K_v, the model its no-load speed (K_v is linear in it);
-      // coulomb_speed and pressure_smoothing are not on the wire and keep the twin's defaults.
-      feedforward::HydraulicAxis unit = h;
-      unit.no_load_speed = 1.0;
-      const double k_v_per_speed = unit.valve_coefficient();
-      if (!(std::isfinite(p.valve_gain()) && p.valve_gain() > 0.0 && std::isfinite(k_v_per_speed) &&
-            k_v_per_speed > 0.0))
-        throw std::invalid_argument("RigDescription.hydraulic.valve_gain must be positive (and the cylinder valid)");
-      h.no_load_speed = p.valve_gain() / k_v_per_speed;
+      model.hydraulic = cylinder_from(d.hydraulic(), model.hydraulic);
       break;
     }
   }
