@@ -48,10 +48,10 @@ struct HydraulicParams {
   double tank_pressure{0.0};           ///< p_T [Pa]
   /// No-load extension speed at full valve opening [m/s]; sets the valve flow coefficient K_v
   /// (see valve_coefficient()).
-  double no_load_speed{1.5};
+  double no_load_speed{3.0};
   double spool_time_constant{0.005};   ///< first-order lag of the spool [s]
   double position_gain{40.0};          ///< K_p: spool opening (fraction of full) per metre of error [1/m]
-  double feedforward_gain{1.0 / 1.5};  ///< K_ff: spool opening per (m/s) of commanded rate [s/m]
+  double feedforward_gain{1.0 / 3.0};  ///< K_ff: spool opening per (m/s) of commanded rate [s/m]
   double viscous_friction{20.0};       ///< [N s/m]
   double coulomb_friction{10.0};       ///< [N]
   double coulomb_speed{1e-3};          ///< Coulomb friction is F_c tanh(v / coulomb_speed) [m/s]
