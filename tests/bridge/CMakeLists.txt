@@ -5,3 +5,17 @@ add_executable(tt_bridge_unit_test register_map_test.cpp bridge_core_test.cpp em
 target_link_libraries(tt_bridge_unit_test PRIVATE tt::bridge_core tt::rig_emulator_core GTest::gtest_main)
 tt_warnings(tt_bridge_unit_test)
 gtest_discover_tests(tt_bridge_unit_test PROPERTIES LABELS unit)
+
+# DDS: the processes with fault injection and a fake command writer.
+add_executable(tt_bridge_process_test process_test.cpp)
+target_link_libraries(tt_bridge_process_test PRIVATE tt::dds tt::test_support GTest::gtest_main)
+target_compile_definitions(tt_bridge_process_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""
+  "TT_RIG_EMULATOR=\"$<TARGET_FILE:tt-rig-emulator>\""
+  "TT_BRIDGE=\"$<TARGET_FILE:tt-bridge>\""
+  "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
+add_dependencies(tt_bridge_process_test tt-rig-emulator tt-bridge)
+tt_warnings(tt_bridge_process_test)
+add_test(NAME bridge_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 100 101 102 103 104 105 106 107 108 109)
+set_tests_properties(bridge_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_bridge_shm)
+gtest_discover_tests(tt_bridge_process_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)

@@ -210,6 +210,8 @@ TEST(BridgeCore, RejectedRegisterValueFaultsWithoutMotion) {
   ASSERT_FALSE(decoded.ok());
   decoded.error = std::string(tt::bridge::kRejectedPrefix) + decoded.error;
   auto out = core.cycle(t, t, decoded);
+  ASSERT_TRUE(out.write) << "the link is up: the bridge disables the axes at once";
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), 0);
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
   EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_CONTROLLER);
   out = run(core, t, hb, 10 * kMs);

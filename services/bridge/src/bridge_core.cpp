@@ -126,7 +126,17 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     }
     connected_ = rejected && connected_;
     comm_error_ = status.error;
-    hold_valid_ = false;
+    if (connected_) {
+      // The link is fine but the controller's values are not: disable the axes (the controller holds),
+      // targets at the last lengths that passed the checks.
+      if (!hold_valid_) {
+        hold_length_ = to_vec(last_state_.length_measured());
+        hold_valid_ = true;
+      }
+      out.write = hold_registers(hold_length_, lifecycle_.mode() == rig::RigMode::estop ? mm::kControlEstop : 0);
+    } else {
+      hold_valid_ = false;
+    }
     return out;
   }
   const mm::ControllerStatus& st = *status.value;

@@ -33,7 +33,7 @@ struct BridgeConfig {
   double payload_mass{0.0};               ///< at the centroid [kg], for the pose estimate
   bool gravity{false};
   double gravity_acceleration{9.81};
-  double command_timeout{0.1};            ///< [s], steady clock
+  double command_timeout{0.2};            ///< [s], steady clock (the twin's default)
   double heartbeat_timeout{0.05};         ///< controller heartbeat unchanged this long -> FAULT [s]
   /// A measured length bit-identical this long -> the transducer is frozen (a live one dithers in its last
   /// count) [s]; 0 disables the check.

@@ -20,7 +20,7 @@ forces at rest that disagree with the mechanism, or a moving command stream that
 
   --controller HOST:PORT  the servo controller (default 127.0.0.1:1502)
   --rate HZ               control cycle (default 500)
-  --command-timeout S     (default 0.1)
+  --command-timeout S     commands stopping for longer while the last one moved: hold and fault (default 0.2)
   --payload KG            mass at the centroid, for the pose estimate by forward statics (default 0)
   --gravity               gravity along -z in the pose estimate
   --mechanism FILE        default: $TT_MECHANISM_FILE, else the paper's rig

@@ -182,7 +182,11 @@ mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding
         (*image.value)[k] = last_image_[k];
       }
   last_image_ = *image.value;
-  return last_image_;
+  mm::InputImage reported = last_image_;
+  for (int i = 0; i < 3; ++i)
+    if (corrupt_[static_cast<std::size_t>(i)])
+      mm::put_i32(reported, mm::kStatusBase + i * mm::kStatusStride + mm::kStLength, 0x7FFFFFFF);
+  return reported;
 }
 
 }  // namespace tt::rig_emulator

@@ -48,6 +48,7 @@ class Controller {
 
   // Fault injection (see faults.hpp).
   void freeze_sensor(int axis) { frozen_.at(static_cast<std::size_t>(axis)) = true; }
+  void corrupt_sensor(int axis) { corrupt_.at(static_cast<std::size_t>(axis)) = true; }
   void stick_valve(int axis);
   void break_spring(int spring);
 
@@ -79,6 +80,7 @@ class Controller {
   dynamics::Simulator sim_;
   std::array<Axis, 3> axis_{};
   std::array<bool, 3> frozen_{};
+  std::array<bool, 3> corrupt_{};
   modbus_map::InputImage last_image_{};
   std::uint16_t heartbeat_{0};
   std::uint16_t host_heartbeat_previous_{0};

@@ -61,12 +61,15 @@ Fault parse_fault(const std::string& spec) {
   } else if (head == "break") {
     f.kind = Fault::Kind::break_spring;
     f.index = index("spring");
+  } else if (head == "corrupt") {
+    f.kind = Fault::Kind::corrupt;
+    f.index = index("axis");
   } else if (head == "hang") {
     no_arg();
     f.kind = Fault::Kind::hang;
   } else {
     throw std::invalid_argument("fault '" + spec +
-                                "': unknown kind (refuse, drop, latency:MS, freeze:AXIS, stick:AXIS, break:SPRING, hang)");
+                                "': unknown kind (refuse, drop, latency:MS, freeze:AXIS, stick:AXIS, break:SPRING, hang, corrupt:AXIS)");
   }
   if (f.kind != Fault::Kind::refuse && f.kind != Fault::Kind::latency && std::isfinite(f.duration_s))
     throw std::invalid_argument("fault '" + spec + "': only refuse and latency take a +DURATION");

@@ -8,6 +8,7 @@
 //   stick:AXIS@T      the axis's servo valve sticks: the axis stops following its target
 //   break:SPRING@T    spring SPRING (0..2, joins b_i to p_i) breaks: its stiffness goes to 0
 //   hang@T            the controller's cycle stops (heartbeat frozen) while Modbus still answers
+//   corrupt:AXIS@T    the axis's length register reads 0x7FFFFFFF um (a malformed, out-of-range value)
 
 #include <filesystem>
 #include <limits>
@@ -17,7 +18,7 @@
 namespace tt::rig_emulator {
 
 struct Fault {
-  enum class Kind { refuse, drop, latency, freeze, stick, break_spring, hang };
+  enum class Kind { refuse, drop, latency, freeze, stick, break_spring, hang, corrupt };
   Kind kind{Kind::drop};
   int index{0};               ///< axis or spring for freeze, stick, break
   double latency_s{0.0};      ///< for latency [s]

@@ -31,7 +31,7 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
   --following-error M controller following-error bound [m] (default 0.02, for 0.05 s)
   --fault SPEC        inject a fault (repeatable); SPEC is one of
                         refuse@T[+D]  drop@T  latency:MS@T[+D]  freeze:AXIS@T  stick:AXIS@T
-                        break:SPRING@T  hang@T        (T, D: seconds since start; AXIS, SPRING: 0..2)
+                        break:SPRING@T  hang@T  corrupt:AXIS@T   (T, D: seconds since start; AXIS, SPRING: 0..2)
   --faults FILE       faults from a file, one SPEC per line, '#' comments
 )";
 

@@ -84,6 +84,7 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
           case Fault::Kind::stick: controller.stick_valve(fault.index); break;
           case Fault::Kind::break_spring: controller.break_spring(fault.index); break;
           case Fault::Kind::hang: hung = true; break;
+          case Fault::Kind::corrupt: controller.corrupt_sensor(fault.index); break;
           default: continue;  // connection faults belong to the server loop
         }
         applied[f] = true;
