@@ -1,7 +1,8 @@
 // tt-twin: the dynamic twin. Modes:
 //   tt-twin --offline SCENARIO.json [--out FILE]   run a scenario without DDS, JSON lines to stdout or FILE
-// The DDS twin process (twin_node.cpp, built with TT_WITH_DDS) slots in beside it: it defines
-// TT_TWIN_HAS_DDS_NODE and run_twin_node(), which main() calls when --offline is not given.
+//   tt-twin [options]                               the twin as a rig process over DDS (built with TT_WITH_DDS)
+// The DDS mode (twin_node.cpp) defines TT_TWIN_HAS_DDS_NODE and run_twin_node(), which main() calls when
+// --offline is not given; `tt-twin --help` documents both modes.
 
 #include <cstring>
 #include <iostream>
@@ -17,12 +18,12 @@
 namespace {
 
 constexpr const char* usage =
-    "usage: tt-twin --offline SCENARIO.json [--out FILE]\n"
+    "usage: tt-twin --offline SCENARIO.json [--out FILE]   (offline mode, no DDS)\n"
     "  --offline FILE  run the scenario (format: twin/dynamics/README.md) without DDS, as fast as possible,\n"
     "                  writing one JSON line per output sample\n"
     "  --out FILE      write the samples to FILE instead of stdout\n"
-#ifdef TT_TWIN_HAS_DDS_NODE
-    "without --offline: the DDS twin process (tt-twin --help-dds for its options)\n"
+#ifndef TT_TWIN_HAS_DDS_NODE
+    "(this build has no DDS: the rig process mode, tt-twin [options] without --offline, is not available)\n"
 #endif
     ;
 
@@ -38,7 +39,12 @@ int main(int argc, char** argv) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::cout << usage;
+#ifdef TT_TWIN_HAS_DDS_NODE
+      std::cout << '\n';
+      return tt::twin_app::run_twin_node(argc, argv);  // prints the DDS mode's options and returns 0
+#else
       return 0;
+#endif
     }
     if (a == "--offline" || a == "--out") {
       if (i + 1 >= args.size()) {

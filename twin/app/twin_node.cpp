@@ -35,8 +35,12 @@ The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig
   --gravity                gravity along -z
   --payload KG             point mass fixed at the centroid (default 0)
   --servo-stiffness N/M    servo k_a (default 1e5);  --servo-damping NS/M  servo c_a (default 600)
-  --no-load-speed M/S      hydraulic valve sizing (default: the model's)
+  --no-load-speed M/S      hydraulic valve sizing: unloaded speed at full opening (default 3.0)
+  --supply-pressure PA     hydraulic supply pressure (default 50e5)
+  --position-gain 1/M      hydraulic position loop K_p (default 40)
+  --feedforward-gain S/M   hydraulic rate feed-forward K_ff (default 1 / no-load speed)
   --command-timeout S      commands stopping for longer while the last one moved: hold and fault (default 0.2)
+  --max-lockstep-jump S    sim time: a command stamped further ahead of the twin is refused (default 10)
   --rate HZ                wall time: integration and publication rate (default 500)
   --heartbeat S            sim time: RigState repeated at this wall period while no command comes (default 0.05)
   --sensor-noise-length M  standard deviation of the measured lengths (default 0)
@@ -51,6 +55,7 @@ struct TwinOptions {
   dynamics::Model model{};
   Vec3 start{0.0, 0.0, 0.5};
   double command_timeout{0.2};
+  double max_lockstep_jump{10.0};
   double rate{500.0};
   double heartbeat{0.05};
   double noise_length{0.0};
@@ -80,14 +85,22 @@ TwinOptions parse_options(cli::Args& args) {
   o.model.payload_mass = args.number("--payload", 0.0);
   o.model.actuator.servo.k_a = args.positive("--servo-stiffness", o.model.actuator.servo.k_a);
   o.model.actuator.servo.c_a = args.number("--servo-damping", o.model.actuator.servo.c_a);
-  o.model.actuator.hydraulic.no_load_speed = args.positive("--no-load-speed", o.model.actuator.hydraulic.no_load_speed);
+  dynamics::HydraulicParams& h = o.model.actuator.hydraulic;
+  h.no_load_speed = args.positive("--no-load-speed", h.no_load_speed);
+  h.supply_pressure = args.positive("--supply-pressure", h.supply_pressure);
+  h.position_gain = args.positive("--position-gain", h.position_gain);
+  // A rate feed-forward sized for another valve would make the loop lead or lag: it follows the valve.
+  h.feedforward_gain = args.number("--feedforward-gain", 1.0 / h.no_load_speed);
   if (auto s = args.value("--start")) o.start = parse_vector("--start", *s);
   o.command_timeout = args.positive("--command-timeout", o.command_timeout);
+  o.max_lockstep_jump = args.positive("--max-lockstep-jump", o.max_lockstep_jump);
   o.rate = args.positive("--rate", o.rate);
   o.heartbeat = args.positive("--heartbeat", o.heartbeat);
   o.noise_length = args.number("--sensor-noise-length", 0.0);
   o.noise_force = args.number("--sensor-noise-force", 0.0);
-  o.seed = static_cast<std::uint64_t>(args.number("--seed", 1.0));
+  const double seed = args.number("--seed", 1.0);
+  if (seed < 0 || seed != std::floor(seed) || seed > 9e15) throw std::invalid_argument("--seed: expected a non-negative integer");
+  o.seed = static_cast<std::uint64_t>(seed);
   o.prefix = args.string("--topic-prefix", "");
   o.enabled = args.flag("--enabled");
   const char* env_base = std::getenv("TT_TIME_BASE");
@@ -131,7 +144,6 @@ class TwinNode {
     node_.loop().on_data(control_, [this] { on_control(); });
     node_.loop().on_data(commands_, [this] { on_commands(); });
     if (node_.clock().base() == dds::TimeBase::wall) {
-      steady_start_ns_ = dds::steady_now_ns();
       node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate)), [this] { on_wall_tick(); });
     } else {
       node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(options_.heartbeat * 1e9)), [this] { on_heartbeat(); });
@@ -147,18 +159,27 @@ class TwinNode {
   dynamics::Simulator make_simulator() {
     Vec3 force;
     const dynamics::State initial = dynamics::equilibrium_state(options_.model, options_.start, &force);
-    hold_length_ = dynamics::holding_command(options_.model, initial, force);
-    return dynamics::Simulator(options_.model, initial, dynamics::CommandSchedule::constant(hold_length_));
+    // The first hold: for the servo model the command whose spring carries the equilibrium force.
+    const Vec3 hold = dynamics::holding_command(options_.model, initial, force);
+    return dynamics::Simulator(options_.model, initial, dynamics::CommandSchedule::constant(hold));
   }
 
+  [[nodiscard]] bool sim_time() const { return node_.clock().base() == dds::TimeBase::sim; }
+
+  // The stamp of the twin's current state: its integration time in sim time; in wall time the wall instant
+  // that integration time stands for (the integrator runs on the steady clock from start-up).
   [[nodiscard]] std::int64_t now_ns() const {
-    return node_.clock().base() == dds::TimeBase::wall ? node_.clock().now_ns()
-                                                        : static_cast<std::int64_t>(std::llround(simulator_.state().t * 1e9));
+    const auto t_ns = static_cast<std::int64_t>(std::llround(simulator_.state().t * 1e9));
+    return sim_time() ? t_ns : wall_start_ns_ + t_ns;
   }
 
-  // Holding: the last safe command's lengths, rate zero.
+  [[nodiscard]] const ActuatorLimits& limits() const { return options_.model.mechanism.actuator; }
+
+  // Holding: the last safe command stopped where it stands now, rate zero. (Its lengths at its own stamp would
+  // step the actuators back by rate x the time since that stamp: up to speed_max x command_timeout on a
+  // timeout.)
   void hold() {
-    simulator_.set_command(hold_length_, Vec3::Zero());
+    simulator_.set_command(rig::make_safe(limits(), simulator_.command().length, Vec3::Zero()).length, Vec3::Zero());
     last_rate_.setZero();
   }
 
@@ -195,10 +216,21 @@ class TwinNode {
     commands_.take_all([this](const tt::ActuatorCommand& c, const auto&) {
       last_command_steady_ns_ = dds::steady_now_ns();
       const std::int64_t stamp = c.header().stamp_ns();
-      const bool sim = node_.clock().base() == dds::TimeBase::sim;
-      // Sim time: the command's stamp is the rig's next instant; integrate up to it with what was held.
-      if (sim && static_cast<double>(stamp) * 1e-9 > simulator_.state().t) advance_to(static_cast<double>(stamp) * 1e-9);
+      const bool sim = sim_time();
+      // Sim time: the command's stamp is the rig's next instant; integrate up to it with what was held. A stamp
+      // far ahead (a wall-time stamp, a corrupt one) would tie the process up integrating: refused.
+      const double ahead = static_cast<double>(stamp - now_ns()) * 1e-9;
+      if (sim && ahead > options_.max_lockstep_jump) {
+        if (++jump_refusals_ % 100 == 1)
+          node_.log().error("command {} stamped {} s ahead of the twin (limit {} s, --max-lockstep-jump): refused ({} so far)",
+                            c.header().seq(), ahead, options_.max_lockstep_jump, jump_refusals_);
+        publish_state();
+        return;
+      }
+      if (sim && ahead > 0) advance_to(static_cast<double>(stamp) * 1e-9);
       if (lifecycle_.enabled()) apply(c, stamp);
+      else if (++refused_count_ % 500 == 1)
+        node_.log().warn("command {} refused: the rig is not enabled ({} refused so far)", c.header().seq(), refused_count_);
       if (sim) publish_state();
     });
   }
@@ -210,22 +242,55 @@ class TwinNode {
       fault(rig::fault::internal, "non-finite command (seq " + std::to_string(c.header().seq()) + ")");
       return;
     }
+    // First-order hold from the command's stamp, l_cmd(t) = length + rate (t - stamp), evaluated at the twin's
+    // present (in wall time the command arrives a little after its stamp; in sim time a command stamped
+    // before the present is applied without advancing), and kept within the stroke.
+    const double since_stamp = static_cast<double>(now_ns() - stamp_ns) * 1e-9;
+    const rig::SafeCommand now = rig::make_safe(limits(), safe.length + safe.rate * since_stamp, safe.rate);
     clamped_ = safe.clamped;
     if (safe.clamped && ++clamp_count_ % 100 == 1)
       node_.log().warn("command {} outside the stroke or speed limits: clamped ({} so far)", c.header().seq(), clamp_count_);
-    // First-order hold from the command's stamp: in wall time it arrives a little after it.
-    const double late = node_.clock().base() == dds::TimeBase::wall
-                            ? std::max(0.0, static_cast<double>(node_.clock().now_ns() - stamp_ns) * 1e-9)
-                            : 0.0;
-    const Vec3 length = safe.length + safe.rate * late;
-    simulator_.set_command(length, safe.rate);
-    hold_length_ = rig::make_safe(options_.model.mechanism.actuator, length, Vec3::Zero()).length;
-    last_rate_ = safe.rate;
+    simulator_.set_command(now.length, now.rate);
+    last_rate_ = now.rate;
     last_command_seq_ = c.header().seq();
   }
 
+  // Integrates to t with the command held so far. The ramp of a moving command would leave the stroke if
+  // commands stopped: each actuator's ramp ends at its stroke end (integrate to the crossing, hold that
+  // actuator there, go on).
+  dynamics::AdvanceResult advance_within_stroke(double t) {
+    dynamics::AdvanceResult total;
+    for (;;) {
+      const dynamics::CommandSample c = simulator_.command();
+      const double t0 = simulator_.state().t;
+      double t_end = t;
+      for (int i = 0; i < 3; ++i) {
+        if (c.rate[i] == 0.0) continue;
+        const double end = c.rate[i] > 0 ? limits().length_max : limits().length_min;
+        t_end = std::min(t_end, t0 + std::max(0.0, (end - c.length[i]) / c.rate[i]));
+      }
+      dynamics::AdvanceResult r = simulator_.advance_to(t_end);
+      total.slack_events.insert(total.slack_events.end(), r.slack_events.begin(), r.slack_events.end());
+      if (!r.ok() || t_end >= t) {
+        total.status = r.status;
+        total.message = r.message;
+        return total;
+      }
+      Vec3 length = simulator_.command().length, rate = c.rate;
+      for (int i = 0; i < 3; ++i) {
+        const double end = rate[i] > 0 ? limits().length_max : limits().length_min;
+        if (rate[i] != 0.0 && (end - length[i]) / rate[i] <= 1e-12) {
+          length[i] = end;
+          rate[i] = 0.0;
+        }
+      }
+      simulator_.set_command(length, rate);
+    }
+  }
+
   void advance_to(double t) {
-    const dynamics::AdvanceResult r = simulator_.advance_to(t);
+    const dynamics::AdvanceResult r = advance_within_stroke(t);
+    if (sim_time()) node_.clock().set_sim_ns(now_ns());
     if (!r.ok()) {
       fault(rig::fault::internal, "integration failed: " + r.message);
       simulator_.reset(simulator_.state());
@@ -234,10 +299,9 @@ class TwinNode {
     for (const dynamics::SlackEvent& e : r.slack_events)
       if (e.slack) fault(rig::fault::cable_slack, "cable " + std::to_string(e.cable) + " slack at t = " + std::to_string(e.t) + " s");
     const Vec3 l = simulator_.sample().length;
-    const ActuatorLimits& limits = options_.model.mechanism.actuator;
     constexpr double kStrokeTolerance = 1e-3;  // servo overshoot allowance before the stroke end stop is a fault
     for (int i = 0; i < 3; ++i)
-      if (l[i] < limits.length_min - kStrokeTolerance || l[i] > limits.length_max + kStrokeTolerance)
+      if (l[i] < limits().length_min - kStrokeTolerance || l[i] > limits().length_max + kStrokeTolerance)
         fault(rig::fault::stroke_limit, "actuator " + std::to_string(i) + " at " + std::to_string(l[i]) + " m, outside the stroke");
   }
 
@@ -245,8 +309,15 @@ class TwinNode {
     const double t = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9;
     advance_to(t);
     const double behind = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9 - t;
-    if (behind > 1.0 / options_.rate && ++overruns_ % 100 == 1)
-      node_.log().warn("integration slower than real time ({} overruns, {} ticks skipped)", overruns_, node_.loop().overruns());
+    if (behind > 1.0 / options_.rate) {
+      if (++overruns_ % 100 == 1)
+        node_.log().warn("integration slower than real time ({} overruns, {} ticks skipped)", overruns_, node_.loop().overruns());
+      // A second of ticks in a row behind real time is no longer a hiccup: peers see it in Health.
+      if (++overruns_in_a_row_ == static_cast<std::uint64_t>(options_.rate))
+        node_.report_error("integration slower than real time for 1 s (" + std::to_string(overruns_) + " overruns)");
+    } else {
+      overruns_in_a_row_ = 0;
+    }
     publish_state();
   }
 
@@ -339,17 +410,21 @@ class TwinNode {
   dds::Writer<tt::TwinTruthPubSubType> truth_;
   dds::Reader<tt::ActuatorCommandPubSubType> commands_;
   dds::Reader<tt::RigControlPubSubType> control_;
-  Vec3 hold_length_{Vec3::Zero()};
   dynamics::Simulator simulator_;
   rig::RigLifecycle lifecycle_;
   std::mt19937_64 noise_;
   Vec3 last_rate_{Vec3::Zero()};
   std::uint64_t last_command_seq_{0};
   std::int64_t last_command_steady_ns_{0};
-  std::int64_t steady_start_ns_{0};
+  // Wall time: integration time 0 is this instant.
+  std::int64_t steady_start_ns_{dds::steady_now_ns()};
+  std::int64_t wall_start_ns_{dds::wall_now_ns()};
   bool clamped_{false};
   std::uint64_t clamp_count_{0};
   std::uint64_t overruns_{0};
+  std::uint64_t overruns_in_a_row_{0};
+  std::uint64_t jump_refusals_{0};
+  std::uint64_t refused_count_{0};
 };
 
 }  // namespace
