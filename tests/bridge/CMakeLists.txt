@@ -19,3 +19,18 @@ tt_warnings(tt_bridge_process_test)
 add_test(NAME bridge_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 100 101 102 103 104 105 106 107 108 109)
 set_tests_properties(bridge_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_bridge_shm)
 gtest_discover_tests(tt_bridge_process_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)
+
+# The swap: both deployments, eq. 31 through each, centroid estimates compared (dds, slow).
+add_executable(tt_bridge_swap_test swap_test.cpp)
+target_link_libraries(tt_bridge_swap_test PRIVATE tt::dds tt::core tt::test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tt_bridge_swap_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""
+  "TT_DEPLOYMENTS=\"${PROJECT_SOURCE_DIR}/deploy/deployments\""
+  "TT_BIN_DIR=\"$<TARGET_FILE_DIR:tt-bridge>\""
+  "TTCTL_PATH=\"$<TARGET_FILE:ttctl>\""
+  "TT_RIG_EMULATOR=\"$<TARGET_FILE:tt-rig-emulator>\""
+  "TT_BRIDGE=\"$<TARGET_FILE:tt-bridge>\""
+  "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
+add_dependencies(tt_bridge_swap_test tt-rig-emulator tt-bridge tt-twin tt-ik tt-planner ttctl)
+tt_warnings(tt_bridge_swap_test)
+gtest_discover_tests(tt_bridge_swap_test PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120)

@@ -3,6 +3,7 @@
 // tt/ik/command; starts tt-rig-emulator and tt-bridge as child processes on a given domain and port.
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -28,7 +29,7 @@ inline dds::DdsOptions dds_options(int domain) {
   return options;
 }
 
-inline std::string log_path(const std::string& name) {
+inline std::filesystem::path log_path(const std::string& name) {
   return std::string(TT_TEST_LOG_DIR) + "/" + name + ".log";
 }
 
