@@ -103,7 +103,8 @@ class Mission {
     loop.on_data(setpoints_, [this] {
       setpoints_.take_all([this](const tt::Setpoint& s, const eprosima::fastdds::dds::SampleInfo& info) {
         setpoint_sent_ns_[s.header().seq()] = info.source_timestamp.to_ns();
-        if (recorder_ && s.goal_id() == goal_id_) recorder_->add_setpoint(s.header().stamp_ns(), s.position_base(), s.scored());
+        if (recorder_ && s.goal_id() == goal_id_)
+          recorder_->add_setpoint(s.header().stamp_ns(), s.position_base(), s.velocity_base(), s.acceleration_base(), s.scored());
       });
     });
     loop.on_data(commands_, [this] {
@@ -200,14 +201,17 @@ class Mission {
     return m == tt::ACTUATOR_MODEL_RIGID ? "rigid" : m == tt::ACTUATOR_MODEL_SERVO ? "servo" : "hydraulic";
   }
 
+  // A state acknowledges every command up to its last_command_seq: one the twin replaced before applying it
+  // (it came late) is timed by the same state, so the late ones are counted, not dropped.
   void note_latency(std::uint64_t command_seq, std::int64_t state_sent_ns) {
-    if (command_seq == 0 || command_seq == last_acknowledged_command_) return;
+    if (command_seq <= last_acknowledged_command_) return;
+    for (auto c = command_to_setpoint_.upper_bound(last_acknowledged_command_);
+         c != command_to_setpoint_.end() && c->first <= command_seq; ++c) {
+      const auto s = setpoint_sent_ns_.find(c->second);
+      if (s != setpoint_sent_ns_.end() && !latency_us_.contains(c->second))
+        latency_us_[c->second] = static_cast<double>(state_sent_ns - s->second) * 1e-3;
+    }
     last_acknowledged_command_ = command_seq;
-    const auto c = command_to_setpoint_.find(command_seq);
-    if (c == command_to_setpoint_.end()) return;
-    const auto s = setpoint_sent_ns_.find(c->second);
-    if (s == setpoint_sent_ns_.end()) return;
-    latency_us_[c->second] = static_cast<double>(state_sent_ns - s->second) * 1e-3;
   }
 
   bool request(tt::RigRequest request, tt::RigMode expected, const char* what) {
@@ -270,7 +274,11 @@ class Mission {
         node_.log().error("no planner answered goal '{}' within {} s", goal_id_, options_.timeout);
         return std::nullopt;
       }
-      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED && status_->reason().rfind("no rig", 0) == 0;
+      // "no rig ...": the planner has not heard from the rig yet; "the rig is disabled": our enable and the goal
+      // raced (two writers, no order between them) and the planner has not seen the enabled state yet.
+      const std::string& why = status_->reason();
+      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED &&
+                             (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0);
       if (!not_ready || std::chrono::steady_clock::now() > give_up) break;
       node_.loop().run_until([] { return false; }, 200ms);
     }

@@ -5,8 +5,10 @@
 
 namespace tt::mission {
 
-void TrajectoryRecorder::add_setpoint(std::int64_t stamp_ns, const std::array<double, 3>& position, bool scored) {
-  if (scored) setpoints_[stamp_ns] = position;
+void TrajectoryRecorder::add_setpoint(std::int64_t stamp_ns, const std::array<double, 3>& position,
+                                      const std::array<double, 3>& velocity, const std::array<double, 3>& acceleration,
+                                      bool scored) {
+  if (scored) setpoints_[stamp_ns] = {position, velocity, acceleration};
 }
 
 void TrajectoryRecorder::add_truth(std::int64_t stamp_ns, const std::array<double, 3>& position,
@@ -14,19 +16,26 @@ void TrajectoryRecorder::add_truth(std::int64_t stamp_ns, const std::array<doubl
   truth_[stamp_ns] = {position, force, tension};
 }
 
-TrajectoryScore TrajectoryRecorder::score(double skip_s) const {
+TrajectoryScore TrajectoryRecorder::score(double skip_s, double max_hold_s) const {
   TrajectoryScore s;
   s.name = name_;
   for (auto& range : s.force_range_N) range = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   s.min_tension_N = std::numeric_limits<double>::infinity();
   if (setpoints_.empty()) return s;
   const std::int64_t from = setpoints_.begin()->first + static_cast<std::int64_t>(std::llround(skip_s * 1e9));
+  const std::int64_t to = setpoints_.rbegin()->first;
   double sum_sq = 0.0;
-  for (auto it = setpoints_.lower_bound(from); it != setpoints_.end(); ++it) {
-    const auto t = truth_.find(it->first);
-    if (t == truth_.end()) continue;  // truth is best effort: a lost sample is skipped, not guessed
+  for (auto t = truth_.lower_bound(from); t != truth_.end() && t->first <= to; ++t) {
+    auto sp = setpoints_.upper_bound(t->first);
+    if (sp == setpoints_.begin()) continue;
+    --sp;
+    const double dt = static_cast<double>(t->first - sp->first) * 1e-9;
+    if (dt > max_hold_s) continue;  // truth is best effort and streams can pause: a gap is skipped, not guessed
     double e2 = 0.0;
-    for (int i = 0; i < 3; ++i) e2 += std::pow(t->second.position[i] - it->second[i], 2);
+    for (int i = 0; i < 3; ++i) {
+      const double commanded = sp->second.position[i] + sp->second.velocity[i] * dt + 0.5 * sp->second.acceleration[i] * dt * dt;
+      e2 += std::pow(t->second.position[i] - commanded, 2);
+    }
     s.max_error_m = std::max(s.max_error_m, std::sqrt(e2));
     sum_sq += e2;
     ++s.samples;

@@ -22,24 +22,32 @@ struct TrajectoryScore {
   double min_tension_N{0.0};
 };
 
-/// Samples of one goal, keyed by stamp. Only scored setpoints (the goal proper) are kept.
+/// Samples of one goal, keyed by stamp. Only scored setpoints (the goal proper) are kept. The truth is compared
+/// with the commanded centroid at the truth's own stamp: in sim time the stamps coincide; in wall time the twin
+/// ticks on its own clock, so the commanded centroid is carried from the latest setpoint at or before the stamp
+/// by its velocity and acceleration (a setpoint is a state of the path, not a point).
 class TrajectoryRecorder {
  public:
   explicit TrajectoryRecorder(std::string name) : name_(std::move(name)) {}
 
-  void add_setpoint(std::int64_t stamp_ns, const std::array<double, 3>& position, bool scored);
+  void add_setpoint(std::int64_t stamp_ns, const std::array<double, 3>& position,
+                    const std::array<double, 3>& velocity, const std::array<double, 3>& acceleration, bool scored);
   void add_truth(std::int64_t stamp_ns, const std::array<double, 3>& position, const std::array<double, 3>& force,
                  const std::array<double, 3>& tension);
 
-  /// Scores the samples whose stamp is at least `skip_s` after the first scored setpoint.
-  [[nodiscard]] TrajectoryScore score(double skip_s) const;
+  /// Scores the truth samples from `skip_s` after the first scored setpoint to the last one. A truth sample
+  /// farther than `max_hold_s` from the setpoint before it is not scored (the stream had a gap).
+  [[nodiscard]] TrajectoryScore score(double skip_s, double max_hold_s = 0.01) const;
 
  private:
   struct Truth {
     std::array<double, 3> position, force, tension;
   };
+  struct Commanded {
+    std::array<double, 3> position, velocity, acceleration;
+  };
   std::string name_;
-  std::map<std::int64_t, std::array<double, 3>> setpoints_;
+  std::map<std::int64_t, Commanded> setpoints_;
   std::map<std::int64_t, Truth> truth_;
 };
 

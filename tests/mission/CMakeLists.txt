@@ -1,0 +1,4 @@
+add_executable(tt_mission_scorecard_test scorecard_test.cpp)
+target_link_libraries(tt_mission_scorecard_test PRIVATE tt::mission_scorecard GTest::gtest_main)
+tt_warnings(tt_mission_scorecard_test)
+gtest_discover_tests(tt_mission_scorecard_test PROPERTIES LABELS unit)
