@@ -32,3 +32,25 @@ set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CL
 # domains, so they must not run as parallel processes.
 add_test(NAME record_replay COMMAND tt_record_test)
 set_tests_properties(record_replay PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 180)
+
+# Replay regression tests (label replay; domains 56..58): tests/record/data/loop_eq32.mcap, a recording of the
+# sim-time loop made by tests/record/rerecord.sh, replayed into tt-ik and into tt-twin and compared with what
+# they published when it was recorded.
+add_executable(tt_replay_regression_test replay_regression_test.cpp)
+target_sources(tt_replay_regression_test PRIVATE replay_compare.hpp)
+target_link_libraries(tt_replay_regression_test PRIVATE tt::mcap tt::dds tt::msgs tt::test_samples tt::test_support
+                      nlohmann_json::nlohmann_json spdlog::spdlog GTest::gtest_main)
+target_compile_definitions(tt_replay_regression_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
+  "TT_MECHANISM_FILE=\"${PROJECT_SOURCE_DIR}/deploy/mechanism/paper_rig.json\""
+  "TT_RECORD_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\""
+  "TT_REPLAY_EXE=\"$<TARGET_FILE:tt-replay>\""
+  "TT_TWIN=\"$<TARGET_FILE:tt-twin>\""
+  "TT_IK=\"$<TARGET_FILE:tt-ik>\"")
+add_dependencies(tt_replay_regression_test tt-replay tt-twin tt-ik)
+tt_warnings(tt_replay_regression_test)
+add_test(NAME replay_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 56 57 58)
+set_tests_properties(replay_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_replay_shm)
+# One ctest entry: the twin runs reuse their domains one after another.
+add_test(NAME replay_regression COMMAND tt_replay_regression_test)
+set_tests_properties(replay_regression PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_replay_shm TIMEOUT 300)

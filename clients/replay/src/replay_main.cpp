@@ -2,8 +2,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <thread>
 
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <spdlog/spdlog.h>
 
@@ -20,7 +22,7 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage: tt-replay FILE [--rate R] [--start S] [--duration S] [--loop] [--topics a,b]
-                 [--sim-time] [--wait-readers S] [--ack-timeout S] [DDS options]
+                 [--sim-time] [--lockstep TOPIC] [--wait-readers S] [--ack-timeout S] [DDS options]
 
 Publishes the tt/ messages of an MCAP recording (tt-record's) as recorded, bytes unchanged (header stamps,
 sequence numbers and writer ids are the recorded ones).
@@ -32,9 +34,14 @@ sequence numbers and writer ids are the recorded ones).
   --topics a,b      only these topics
   --sim-time        order by header stamp and publish as fast as the readers take it: after each sample, wait
                     until every matched reliable reader acknowledged it (at most --ack-timeout S, default 5)
+  --lockstep TOPIC  with --sim-time: pace on the process under test's answer instead, as the loop does. After
+                    each sample (other than a transient-local one) stamped t, wait until TOPIC brings a
+                    sample stamped >= t (at most --ack-timeout S). For topics whose acknowledgments cannot
+                    be awaited (tt/ik/command has a lifespan): --topics tt/ik/command --lockstep tt/rig/state
   --wait-readers S  before publishing, wait up to S seconds until every topic has a matched reader (default 1)
 A truncated or damaged file is reported and what is intact is replayed; the exit status is then 2. An
 unknown schema (not a tt type of this build) is reported and its channel skipped; exit status 2 as well.
+With --lockstep, samples that were not answered within the ack timeout give exit status 3.
 )";
 
 std::chrono::nanoseconds seconds_option(tt::cli::Args& args, const std::string& name, double fallback,
@@ -95,7 +102,18 @@ int replay(tt::dds::MainContext& ctx) {
   (void)tt::record::select_topics(filter);  // an unknown topic name is an error before anything starts
   const auto wait_readers = seconds_option(args, "--wait-readers", 1.0, true);
   const auto ack_timeout = seconds_option(args, "--ack-timeout", 5.0, false);
+  const std::string lockstep_topic = args.string("--lockstep", "");
   args.finish();
+  const tt::record::TopicType* lockstep_type = nullptr;
+  if (!lockstep_topic.empty()) {
+    if (!sim_time) throw std::invalid_argument("--lockstep needs --sim-time (it paces a stamp-ordered replay)");
+    lockstep_type = tt::record::find_topic(lockstep_topic);
+    if (lockstep_type == nullptr) throw std::invalid_argument("--lockstep: unknown topic '" + lockstep_topic + "'");
+    if (filter.empty() || std::find(filter.begin(), filter.end(), lockstep_topic) != filter.end()) {
+      throw std::invalid_argument("--lockstep " + lockstep_topic +
+                                  ": the answer topic must not be replayed; name the replayed topics with --topics");
+    }
+  }
 
   int status = 0;
   tt::mcap::Reader recording = [&] {
@@ -181,6 +199,40 @@ int replay(tt::dds::MainContext& ctx) {
   ctx.log->info("{}: {} messages on {} topic(s) to replay ({} transient-local first){}", file, plan.timeline.size(),
                 outputs.size(), plan.preload.size(), sim_time ? ", sim time" : "");
 
+  // The answers of the process under test, for --lockstep: a raw reader (only the header stamp is read).
+  std::unique_ptr<tt::record::RawReader> answers;
+  eprosima::fastdds::dds::WaitSet answer_wait;
+  if (lockstep_type != nullptr) {
+    answers = std::make_unique<tt::record::RawReader>(participant, *lockstep_type);
+    answers->status_condition().set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+    answer_wait.attach_condition(answers->status_condition());
+  }
+  std::int64_t latest_answer_ns = std::numeric_limits<std::int64_t>::min();
+  std::uint64_t answers_missed = 0;
+  // Waits for an answer stamped >= stamp_ns received after the sample went out; false on the timeout.
+  auto await_answer = [&](std::int64_t stamp_ns) {
+    const auto deadline = std::chrono::steady_clock::now() + ack_timeout;
+    bool answered = false;
+    for (;;) {
+      tt::record::RawSample sample;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (answers->take(sample, info)) {
+        if (!info.valid_data) continue;
+        if (auto stamp = tt::record::cdr_stamp_ns(sample.cdr)) {
+          latest_answer_ns = std::max(latest_answer_ns, *stamp);
+          if (*stamp >= stamp_ns) answered = true;
+        }
+      }
+      if (answered) return true;
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= deadline || tt::dds::ShutdownSignal::instance().requested()) return false;
+      eprosima::fastdds::dds::ConditionSeq active;
+      const auto left = std::min(deadline - now, std::chrono::steady_clock::duration{std::chrono::milliseconds{50}});
+      const auto left_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      (void)answer_wait.wait(active, eprosima::fastrtps::Duration_t{0, static_cast<std::uint32_t>(left_ns)});
+    }
+  };
+
   auto& shutdown = tt::dds::ShutdownSignal::instance();
   const auto wait_deadline = std::chrono::steady_clock::now() + wait_readers;
   for (Output& o : outputs) {
@@ -189,11 +241,23 @@ int replay(tt::dds::MainContext& ctx) {
       ctx.log->debug("no reader of '{}' yet", o.topic);
     }
   }
+  if (answers) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(wait_deadline - std::chrono::steady_clock::now());
+    if (!answers->wait_for_writers(1, std::max(left, std::chrono::milliseconds{0}))) {
+      ctx.log->warn("no writer of '{}' (the answers --lockstep waits for) yet", lockstep_topic);
+    }
+  }
 
   std::uint64_t ack_timeouts = 0;
   auto publish = [&](const tt::replay::Item& it) {
     Output& o = outputs[it.output];
     if (o.writer->write(it.message->data)) ++o.published;
+    if (answers && !o.transient_local && !await_answer(it.time_ns)) {
+      if (answers_missed++ == 0) {
+        ctx.log->warn("no '{}' stamped >= {} ns within the ack timeout (latest {} ns)", lockstep_topic, it.time_ns,
+                      latest_answer_ns);
+      }
+    }
     if (sim_time && o.ack_waitable && o.writer->matched_readers() > 0 &&
         !o.writer->wait_for_acknowledgments(std::chrono::duration_cast<std::chrono::milliseconds>(ack_timeout))) {
       if (ack_timeouts++ == 0) ctx.log->warn("a reader of '{}' did not acknowledge within the ack timeout", o.topic);
@@ -223,8 +287,10 @@ int replay(tt::dds::MainContext& ctx) {
   }
   std::uint64_t total = 0;
   for (const Output& o : outputs) total += o.published;
-  ctx.log->info("{}: published {} messages{}", file, total,
-                ack_timeouts > 0 ? fmt::format(" ({} acknowledgment timeouts)", ack_timeouts) : std::string{});
+  ctx.log->info("{}: published {} messages{}{}", file, total,
+                ack_timeouts > 0 ? fmt::format(" ({} acknowledgment timeouts)", ack_timeouts) : std::string{},
+                answers_missed > 0 ? fmt::format(" ({} unanswered on {})", answers_missed, lockstep_topic) : std::string{});
+  if (answers_missed > 0) status = std::max(status, 3);
   return status;
 }
 
