@@ -33,4 +33,6 @@ target_compile_definitions(tt_bridge_swap_test PRIVATE
   "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 add_dependencies(tt_bridge_swap_test tt-rig-emulator tt-bridge tt-twin tt-ik tt-planner ttctl)
 tt_warnings(tt_bridge_swap_test)
-gtest_discover_tests(tt_bridge_swap_test PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120)
+# Both tests use bridge.json's Modbus port 15021, hence the lock.
+gtest_discover_tests(tt_bridge_swap_test PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120
+                     RESOURCE_LOCK tt_bridge_port_15021)

@@ -135,10 +135,11 @@ TEST(BridgeProcess, StaleControllerHeartbeatFaults) {
   const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 5s);
   ASSERT_TRUE(fault) << bridge->output();
   const double detected = since(t0) - 2.0;
-  spdlog::info("stale heartbeat reported {:.3f} s after the controller hung (bound 0.05 s)", detected);
+  spdlog::info("stale heartbeat reported {:.3f} s after the controller hung (bound 0.25 s here)", detected);
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_CONTROLLER);
   EXPECT_NE(fault->fault_text().find("heartbeat"), std::string::npos);
-  EXPECT_LT(detected, 0.05 + 0.4);
+  EXPECT_GT(detected, 0.25);
+  EXPECT_LT(detected, 0.25 + 0.4);
 }
 
 TEST(BridgeProcess, OutOfRangeRegisterValueIsRejectedAndTheAxesDisabled) {

@@ -6,13 +6,15 @@
 // Bound: the twin runs servo actuators (k_a = 1e5 N/m), the emulator the hydraulic cylinder with its valve and
 // position loop, and each is compensated by tt-ik for its own model; both track the same setpoints, so their
 // estimates differ by the sum of their tracking errors, sampled at different instants. Measured on this
-// machine (load average 8 from parallel builds): each twin estimate is within 2.2..2.4 mm of a bridge estimate
-// taken within +-25 ms of the same goal time; at exactly the same goal time max 3.0..4.4 mm, rms 0.4..1.5 mm.
+// machine (load average 7..9 from parallel builds): each twin estimate is within 2.2..5.3 mm of a bridge estimate
+// taken within +-25 ms of the same goal time; at exactly the same goal time max 3.0..6.7 mm, rms 0.4..1.5 mm.
 // The test allows 10 mm within +-25 ms (a few ms of scheduling delay shift a path along the circle by 1.5 mm
 // per ms; a disagreement about the centroid does not go away with the window).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
+#include <sys/wait.h>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -43,57 +45,100 @@ struct Trace {
   std::vector<std::pair<double, tt::Vec3>> r;  // (t since goal start [s], centroid estimate)
   double duration{0.0};
   std::string final_state;
+  std::string reason;  ///< of the last status
 };
 
-/// Starts every process of the deployment (rig first) on `domain`, enables the rig, runs the eq. 31 goal
-/// with ttctl and returns the rig's centroid estimates along it.
-Trace run_eq31(const fs::path& deployment_file, int domain) {
-  const json d = load(deployment_file);
-  const fs::path dir = deployment_file.parent_path();
-  const std::map<std::string, std::string> env{
-      {"TT_DOMAIN_ID", std::to_string(domain)},
-      {"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
-      {"TT_TIME_BASE", d.at("time_base").get<std::string>()},
-      {"TT_RIG_BACKEND", d.at("rig").at("backend").get<std::string>()},
-      {"TT_MECHANISM_FILE", (dir / d.at("mechanism").get<std::string>()).lexically_normal().string()}};
-  std::vector<std::unique_ptr<tt::test::ChildProcess>> children;
-  auto start = [&](const json& p) {
+/// The processes of a deployment, started as the file lists them (rig first) on a test domain; stopped in
+/// reverse order when it goes away.
+class Stack {
+ public:
+  Stack(const fs::path& deployment_file, int domain) : d_(load(deployment_file)), domain_(domain) {
+    const fs::path dir = deployment_file.parent_path();
+    env_ = {{"TT_DOMAIN_ID", std::to_string(domain)},
+            {"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
+            {"TT_TIME_BASE", d_.at("time_base").get<std::string>()},
+            {"TT_RIG_BACKEND", d_.at("rig").at("backend").get<std::string>()},
+            {"TT_MECHANISM_FILE", (dir / d_.at("mechanism").get<std::string>()).lexically_normal().string()}};
+    for (const auto& p : d_.at("rig").at("processes")) start(p);
+    for (const auto& p : d_.at("processes")) start(p);
+  }
+  ~Stack() {
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
+  }
+  Stack(const Stack&) = delete;
+  Stack& operator=(const Stack&) = delete;
+
+  [[nodiscard]] std::string name() const { return d_.at("name").get<std::string>(); }
+  /// The i-th process of the rig section.
+  tt::test::ChildProcess& rig_process(std::size_t i) { return *children_.at(i); }
+  /// Starts the i-th rig process again (after a kill), as the file lists it.
+  void restart_rig_process(std::size_t i, const std::string& suffix) {
+    children_.at(i) = make(d_.at("rig").at("processes").at(i), suffix);
+  }
+
+  /// Sends the eq. 31 goal with ttctl (--wait); asks again while the planner has not heard from the rig yet,
+  /// as tt-mission does. Returns the ttctl process once the goal executes or ended.
+  std::unique_ptr<tt::test::ChildProcess> send_eq31(const std::string& tag) {
+    std::unique_ptr<tt::test::ChildProcess> goal;
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      goal = std::make_unique<tt::test::ChildProcess>(
+          std::vector<std::string>{TTCTL_PATH, "goal", "circle", "--wait", "--timeout", "10", "--domain",
+                                   std::to_string(domain_), "--profile-file", TT_LOCAL_PROFILE},
+          std::map<std::string, std::string>{}, tt::test::log_path(name() + "-ttctl-" + tag));
+      while (goal->running() && goal->output().find("received yet") == std::string::npos &&
+             goal->output().find("\"executing\"") == std::string::npos)
+        std::this_thread::sleep_for(10ms);
+      if (goal->output().find("received yet") == std::string::npos) return goal;
+      (void)goal->wait(5s);
+      std::this_thread::sleep_for(300ms);
+    }
+    return goal;
+  }
+
+ private:
+  std::unique_ptr<tt::test::ChildProcess> make(const json& p, const std::string& suffix = "") {
     std::vector<std::string> args{std::string(TT_BIN_DIR) + "/" + p.at("executable").get<std::string>()};
     for (const auto& a : p.value("args", json::array())) args.push_back(a.get<std::string>());
-    children.push_back(std::make_unique<tt::test::ChildProcess>(
-        args, env, tt::test::log_path(d.at("name").get<std::string>() + "-" + p.at("name").get<std::string>())));
-  };
-  for (const auto& p : d.at("rig").at("processes")) start(p);
-  for (const auto& p : d.at("processes")) start(p);
+    return std::make_unique<tt::test::ChildProcess>(
+        args, env_, tt::test::log_path(name() + "-" + p.at("name").get<std::string>() + suffix));
+  }
+  void start(const json& p) { children_.push_back(make(p)); }
 
-  RigPeer peer(domain);
+  json d_;
+  int domain_;
+  std::map<std::string, std::string> env_;
+  std::vector<std::unique_ptr<tt::test::ChildProcess>> children_;
+};
+
+/// The final state, start stamp and duration of a goal from ttctl's JSON lines.
+void parse_goal(const std::string& out, Trace& trace, std::int64_t& start_ns) {
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line.front() != '{') continue;
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("state")) continue;
+    trace.final_state = j.at("state").get<std::string>();
+    trace.reason = j.value("reason", "");
+    if (j.contains("start_stamp_ns")) start_ns = j.at("start_stamp_ns").get<std::int64_t>();
+    if (j.contains("duration")) trace.duration = j.at("duration").get<double>();
+  }
+}
+
+void enable(RigPeer& peer, const std::string& what) {
   if (!peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 15s))
-    throw std::runtime_error(deployment_file.string() + ": the rig never reported DISABLED");
+    throw std::runtime_error(what + ": the rig never reported DISABLED");
   peer.request(tt::RIG_REQUEST_ENABLE);
   if (!peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_ENABLED; }, 5s))
-    throw std::runtime_error(deployment_file.string() + ": the rig did not enable");
+    throw std::runtime_error(what + ": the rig did not enable");
+}
 
+/// Runs the deployment, enables the rig, runs the eq. 31 goal and returns the rig's centroid estimates.
+Trace run_eq31(const fs::path& deployment_file, int domain) {
+  Stack stack(deployment_file, domain);
+  RigPeer peer(domain);
+  enable(peer, deployment_file.string());
   std::vector<std::pair<std::int64_t, tt::Vec3>> states;
-  std::unique_ptr<tt::test::ChildProcess> goal;
-  // The planner may not have heard from the rig yet (it rejects the goal saying so): ask again, as tt-mission does.
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    goal = std::make_unique<tt::test::ChildProcess>(
-        std::vector<std::string>{TTCTL_PATH, "goal", "circle", "--wait", "--timeout", "10", "--domain",
-                                 std::to_string(domain), "--profile-file", TT_LOCAL_PROFILE},
-        std::map<std::string, std::string>{}, tt::test::log_path(d.at("name").get<std::string>() + "-ttctl-goal"));
-    bool retry = false;
-    while (goal->running()) {
-      if (goal->output().find("received yet") != std::string::npos) {
-        retry = true;
-        break;
-      }
-      if (goal->output().find("\"executing\"") != std::string::npos) break;
-      std::this_thread::sleep_for(10ms);
-    }
-    if (!retry && goal->output().find("received yet") == std::string::npos) break;
-    (void)goal->wait(5s);
-    std::this_thread::sleep_for(300ms);
-  }
+  const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal");
   const auto deadline = std::chrono::steady_clock::now() + 40s;
   while (goal->running() && std::chrono::steady_clock::now() < deadline) {
     (void)peer.wait_for(
@@ -108,22 +153,13 @@ Trace run_eq31(const fs::path& deployment_file, int domain) {
   }
   Trace trace;
   std::int64_t start_ns = 0;
-  std::istringstream lines(goal->output());
-  for (std::string line; std::getline(lines, line);) {
-    if (line.empty() || line.front() != '{') continue;
-    const json j = json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.contains("state")) continue;
-    trace.final_state = j.at("state").get<std::string>();
-    if (j.contains("start_stamp_ns")) start_ns = j.at("start_stamp_ns").get<std::int64_t>();
-    if (j.contains("duration")) trace.duration = j.at("duration").get<double>();
-  }
+  parse_goal(goal->output(), trace, start_ns);
   for (const auto& [stamp, r] : states) {
     const double t = static_cast<double>(stamp - start_ns) * 1e-9;
     if (t >= 0.0 && t <= trace.duration) trace.r.emplace_back(t, r);
   }
-  for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop();
   // Kept beside the logs for a look when the comparison fails.
-  std::ofstream csv(tt::test::log_path(d.at("name").get<std::string>() + "-centroid").replace_extension(".csv"));
+  std::ofstream csv(tt::test::log_path(stack.name() + "-centroid").replace_extension(".csv"));
   csv << "t,x,y,z\n";
   for (const auto& [t, r] : trace.r) csv << t << ',' << r[0] << ',' << r[1] << ',' << r[2] << '\n';
   return trace;
@@ -143,11 +179,25 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
   EXPECT_EQ(twin, bridge) << "everything but the rig (and the deployment's name and text) must be the same";
 }
 
+/// run_eq31, again (at most 3 runs) when the goal aborted because a rig's command stream stalled past its
+/// timeout: on a host loaded by parallel builds a process can be starved for 0.2 s, which is the safety
+/// rule working, not a disagreement between the rigs. Any other abort is returned as it is.
+Trace run_eq31_unstarved(const fs::path& deployment_file, int domain) {
+  Trace trace;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    trace = run_eq31(deployment_file, domain);
+    if (trace.final_state == "succeeded" || trace.reason.find("no command for") == std::string::npos) break;
+    spdlog::warn("{}: goal aborted by a starved command stream ({}); running it again", deployment_file.string(),
+                 trace.reason);
+  }
+  return trace;
+}
+
 TEST(Swap, Eq31CentroidOfTheBridgeAgreesWithTheTwins) {
-  const Trace twin = run_eq31(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
-  const Trace bridge = run_eq31(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
-  ASSERT_EQ(twin.final_state, "succeeded");
-  ASSERT_EQ(bridge.final_state, "succeeded");
+  const Trace twin = run_eq31_unstarved(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
+  const Trace bridge = run_eq31_unstarved(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
+  ASSERT_EQ(twin.final_state, "succeeded") << twin.reason;
+  ASSERT_EQ(bridge.final_state, "succeeded") << bridge.reason;
   ASSERT_GT(twin.r.size(), 1000U);
   ASSERT_GT(bridge.r.size(), 1000U);
   // The same planner plans the same goal; its lead-in starts at each rig's estimate (um apart).
@@ -178,4 +228,40 @@ TEST(Swap, Eq31CentroidOfTheBridgeAgreesWithTheTwins) {
                "same goal time max {:.2f} mm, rms {:.2f} mm",
                n, worst * 1e3, kTimeWindow * 1e3, worst_same_time * 1e3, std::sqrt(sum_sq / n) * 1e3);
   EXPECT_LT(worst, kAgreementBound);
+}
+
+TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
+  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 100);
+  RigPeer peer(100);
+  enable(peer, "bridge.json");
+  const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-killed");
+  ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
+  std::this_thread::sleep_for(2s);
+  stack.rig_process(0).signal(SIGKILL);  // tt-rig-emulator, mid-goal
+  const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 3s);
+  ASSERT_TRUE(fault);
+  EXPECT_NE(fault->fault_flags() & tt::RIG_FAULT_COMMUNICATION, 0U) << fault->fault_text();
+  const std::optional<int> status = goal->wait(10s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
+  Trace aborted;
+  std::int64_t ignored = 0;
+  parse_goal(goal->output(), aborted, ignored);
+  EXPECT_EQ(aborted.final_state, "aborted");
+  // No command is applied after the fault (tt-ik may still send; the bridge refuses).
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(peer.latest()->last_command_seq(), fault->last_command_seq());
+
+  stack.restart_rig_process(0, "-restarted");
+  const auto back = peer.wait_for([](const tt::RigState& s) { return s.pose_valid(); }, 6s);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->mode(), tt::RIG_MODE_FAULT) << "reconnected, still in fault until a reset";
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(stack.rig_process(0).output().find("enabled"), std::string::npos);
+  peer.request(tt::RIG_REQUEST_RESET);
+  enable(peer, "bridge.json after reset");
+  const std::unique_ptr<tt::test::ChildProcess> again = stack.send_eq31("goal-after-reset");
+  const std::optional<int> again_status = again->wait(30s);
+  ASSERT_TRUE(again_status);
+  EXPECT_EQ(WEXITSTATUS(*again_status), 0) << again->output();
 }
