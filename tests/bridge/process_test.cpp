@@ -129,17 +129,19 @@ TEST(BridgeProcess, BrokenSpringFaultsAtRest) {
 TEST(BridgeProcess, StaleControllerHeartbeatFaults) {
   const auto t0 = std::chrono::steady_clock::now();
   auto emulator = tt::test::start_emulator("hang-emulator", 15035, {"--fault", "hang@2"});
-  auto bridge = tt::test::start_bridge("hang-bridge", 105, 15035);
+  // Heartbeat 0.1 s, shorter than the 0.2 s the frozen-transducer check needs (a hung controller also stops
+  // its lengths).
+  auto bridge = tt::test::start_bridge("hang-bridge", 105, 15035, {}, "0.1");
   RigPeer peer(105);
   ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
   const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 5s);
   ASSERT_TRUE(fault) << bridge->output();
   const double detected = since(t0) - 2.0;
-  spdlog::info("stale heartbeat reported {:.3f} s after the controller hung (bound 0.25 s here)", detected);
+  spdlog::info("stale heartbeat reported {:.3f} s after the controller hung (bound 0.1 s here)", detected);
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_CONTROLLER);
   EXPECT_NE(fault->fault_text().find("heartbeat"), std::string::npos);
-  EXPECT_GT(detected, 0.25);
-  EXPECT_LT(detected, 0.25 + 0.4);
+  EXPECT_GT(detected, 0.1);
+  EXPECT_LT(detected, 0.1 + 0.4);
 }
 
 TEST(BridgeProcess, OutOfRangeRegisterValueIsRejectedAndTheAxesDisabled) {

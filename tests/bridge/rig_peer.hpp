@@ -52,10 +52,11 @@ inline std::unique_ptr<ChildProcess> start_emulator(const std::string& name, int
 }
 
 inline std::unique_ptr<ChildProcess> start_bridge(const std::string& name, int domain, int port,
-                                                  std::vector<std::string> extra = {}) {
+                                                  std::vector<std::string> extra = {},
+                                                  const std::string& heartbeat_timeout = "0.25") {
   // The emulator shares a loaded test host: 0.25 s of heartbeat, as deploy/deployments/bridge.json allows.
   std::vector<std::string> args{TT_BRIDGE, "--controller", "127.0.0.1:" + std::to_string(port), "--domain",
-                                std::to_string(domain), "--profile-file", TT_LOCAL_PROFILE, "--heartbeat-timeout", "0.25"};
+                                std::to_string(domain), "--profile-file", TT_LOCAL_PROFILE, "--heartbeat-timeout", heartbeat_timeout};
   args.insert(args.end(), extra.begin(), extra.end());
   return std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_path(name));
 }
