@@ -284,7 +284,8 @@ TEST(HydraulicFeedForward, ChamberPressuresObeyTheValveAndChamberEquations) {
       EXPECT_LT(std::max(p_a, p_b), h.supply_pressure);
       // p_A carries the force: p_A A_A - p_B A_B = f + friction.
       const double friction = h.viscous_friction * e1.length_rate[j] +
-                              h.coulomb_friction * std::tanh(e1.length_rate[j] / h.coulomb_speed);
+                              h.coulomb_friction * std::tanh(e1.length_rate[j] /
+                                                             std::max(h.coulomb_speed, h.friction_reversal_speed));
       EXPECT_NEAR(p_a * a_a - p_b * a_b - friction, e1.force[j], 1e-9 * p_a * a_a);
       ++checked;
     }
@@ -433,6 +434,10 @@ TEST(Validate, RejectsModelsThatCannotBeRun) {
   no_supply.actuator = ActuatorKind::hydraulic;
   no_supply.hydraulic.supply_pressure = no_supply.hydraulic.tank_pressure;
   EXPECT_THROW(validate(no_supply), std::invalid_argument);
+  FeedForwardModel bad_reversal = paper_servo_model();
+  bad_reversal.actuator = ActuatorKind::hydraulic;
+  bad_reversal.hydraulic.friction_reversal_speed = -0.01;
+  EXPECT_THROW(validate(bad_reversal), std::invalid_argument);
   FeedForwardModel nan_load = paper_servo_model();
   nan_load.external_load.moment.z() = std::nan("");
   EXPECT_THROW(validate(nan_load), std::invalid_argument);

@@ -123,6 +123,8 @@ FeedForwardModel hydraulic_model(double no_load_speed = 1.5) {
   FeedForwardModel model = paper_servo_model();
   model.actuator = ActuatorKind::hydraulic;
   model.hydraulic.no_load_speed = no_load_speed;
+  // Commands evaluated continuously: the plant's own friction reversal is invertible exactly.
+  model.hydraulic.friction_reversal_speed = 0.0;
   return model;
 }
 

@@ -52,9 +52,10 @@ std::pair<double, double> chamber_volumes(const FeedForwardModel& model, double 
 
 /// Friction of the cylinder at rate l_dot, and its derivative with respect to l_dot.
 std::pair<double, double> friction(const HydraulicAxis& h, double l_dot) {
-  const double th = std::tanh(l_dot / h.coulomb_speed);
+  const double speed = std::max(h.coulomb_speed, h.friction_reversal_speed);
+  const double th = std::tanh(l_dot / speed);
   return {h.viscous_friction * l_dot + h.coulomb_friction * th,
-          h.viscous_friction + h.coulomb_friction / h.coulomb_speed * (1.0 - th * th)};
+          h.viscous_friction + h.coulomb_friction / speed * (1.0 - th * th)};
 }
 
 }  // namespace
@@ -127,6 +128,8 @@ void validate(const FeedForwardModel& model) {
     require(std::isfinite(h.viscous_friction) && h.viscous_friction >= 0.0 && std::isfinite(h.coulomb_friction) &&
                 h.coulomb_friction >= 0.0 && std::isfinite(h.coulomb_speed) && h.coulomb_speed > 0.0,
             "hydraulic friction must be >= 0 with a positive Coulomb speed");
+    require(std::isfinite(h.friction_reversal_speed) && h.friction_reversal_speed >= 0.0,
+            "hydraulic friction_reversal_speed must be finite and >= 0");
     require(std::isfinite(h.pressure_smoothing) && h.pressure_smoothing > 0.0,
             "hydraulic pressure smoothing must be positive");
     require(model.mechanism.actuator.length_max > model.mechanism.actuator.length_min,

@@ -46,6 +46,13 @@ struct HydraulicAxis {
   double coulomb_friction{10.0};       ///< F_c, as F_c tanh(v / coulomb_speed) [N]
   double coulomb_speed{1e-3};          ///< [m/s]
   double pressure_smoothing{1e4};      ///< orifice law regularisation dp0 [Pa]
+  /// The feed-forward compensates the Coulomb friction as F_c tanh(v / max(coulomb_speed, this)) [m/s]; 0 =
+  /// exactly as the plant (only for commands evaluated continuously). The plant's reversal (1 mm/s) passes in
+  /// ~0.1 ms at the accelerations of eq. 31, far inside one 2 ms setpoint and one integration substep: inverted
+  /// exactly, that spike of force rate was aliased into a command step of ~1 mm, which rang the oil column
+  /// (+-90 N) until a cable went slack (main-job-hydraulic, eq. 31). Spread over 20 mm/s the reversal takes
+  /// ~1-2 ms; the loop absorbs the residual 20 N step.
+  double friction_reversal_speed{0.02};
 
   [[nodiscard]] double area_a() const;             ///< [m^2]
   [[nodiscard]] double area_b() const;             ///< [m^2]
