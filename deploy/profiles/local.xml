@@ -143,6 +143,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/rig/description">
       <topic>
@@ -164,6 +169,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/plan/goal">
       <topic>
@@ -190,6 +200,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/plan/goal_status">
       <topic>
@@ -220,6 +235,11 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/plan/setpoint">
       <topic>
@@ -244,6 +264,11 @@
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
         <lifespan><duration><sec>0</sec><nanosec>200000000</nanosec></duration></lifespan>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/ik/command">
       <topic>
@@ -265,6 +290,11 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/rig/state">
       <topic>
@@ -286,6 +316,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/ik/status">
       <topic>
@@ -306,6 +341,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/rig/control">
       <topic>
@@ -352,6 +392,11 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <!-- Heartbeats every 100 ms (Fast DDS's default is 3 s): a lost sample of a reliable stream is repaired
+           within a few control periods' worth of time instead of stalling a sim-time loop for seconds. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="tt/health">
       <topic>
