@@ -156,7 +156,9 @@ class Recording : public ::testing::Test {
       published_.expected["topics"][topic_of(I)] = list;
       // Fast DDS 2.9's wait_for_acknowledgments does not return on a writer with a lifespan (tt/ik/command)
       // once the samples expired; the recorder has taken them long before the SIGINT below either way.
-      if (topic_of(I) != tt::topics::kActuatorCommand) EXPECT_TRUE(writer.wait_for_acknowledgments(10s)) << topic_of(I);
+      if (topic_of(I) != tt::topics::kActuatorCommand) {
+        EXPECT_TRUE(writer.wait_for_acknowledgments(10s)) << topic_of(I);
+      }
     });
     std::this_thread::sleep_for(300ms);
     recorder.signal(SIGINT);
