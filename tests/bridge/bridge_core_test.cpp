@@ -230,3 +230,25 @@ TEST(BridgeCore, EstopHoldsAndSetsTheEstopBit) {
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ESTOP);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), mm::kControlEstop);
 }
+
+TEST(BridgeCore, EveryCauseIsNamedOnceUntilTheReset) {
+  BridgeConfig config;
+  config.command_timeout = 0.02;
+  BridgeCore core(config);
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  core.on_command(command(1, 0.85, 1e-3), t);
+  run(core, t, hb, 100 * kMs);  // the moving stream stopped: timeout
+  tt::bridge::CycleOutput out;
+  for (int k = 0; k < 60; ++k, t += 2 * kMs) out = core.cycle(t, t, status_at_rest(hb, k % 2));  // heartbeat stuck
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_COMMAND_TIMEOUT | tt::RIG_FAULT_CONTROLLER);
+  const std::string text = out.state->fault_text();
+  EXPECT_NE(text.find("no command"), std::string::npos) << text;
+  EXPECT_EQ(text.find("heartbeat"), text.rfind("heartbeat")) << "named once: " << text;
+  core.on_request(tt::RIG_REQUEST_RESET, t);
+  out = run(core, t, hb, 4 * kMs);
+  EXPECT_EQ(out.state->fault_flags(), 0U);
+  EXPECT_EQ(out.state->fault_text(), "");
+}

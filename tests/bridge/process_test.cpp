@@ -153,10 +153,15 @@ TEST(BridgeProcess, OutOfRangeRegisterValueIsRejectedAndTheAxesDisabled) {
   const auto enabled = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_ENABLED; }, 3s);
   ASSERT_TRUE(enabled);
   std::thread writer([&] { peer.stream(enabled->length_measured(), 0.0, 3000ms); });
-  const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 6s);
+  // Waits for this cause (a starved process on a loaded host may have faulted the rig for another one first).
+  const auto fault = peer.wait_for(
+      [](const tt::RigState& s) {
+        return s.mode() == tt::RIG_MODE_FAULT && s.fault_text().find("register value rejected") != std::string::npos;
+      },
+      6s);
   writer.join();
   ASSERT_TRUE(fault) << bridge->output();
-  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_CONTROLLER);
+  EXPECT_NE(fault->fault_flags() & tt::RIG_FAULT_CONTROLLER, 0U);
   EXPECT_NE(fault->fault_text().find("register value rejected: axis 2 measured length"), std::string::npos)
       << fault->fault_text();
   EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 2: disabled", 2s)) << emulator->output();

@@ -32,8 +32,10 @@ BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
   range_.speed_max = lim.speed_max;
 }
 
-void BridgeCore::raise(std::uint32_t bits, const std::string& reason) {
-  if ((lifecycle_.faults() & bits) == bits) return;  // already known: keep the first reason
+void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::string& reason) {
+  // Each cause is reported once until a reset (a fault persists cycle after cycle), but a second cause is
+  // added even when its bit is already set, so the text names everything that went wrong.
+  if (!raised_causes_.insert(cause).second) return;
   lifecycle_.raise(bits, reason);
 }
 
@@ -65,6 +67,7 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
       heartbeat_changed_ns_ = steady_ns;
       for (auto& t : length_changed_ns_) t = steady_ns;
       force_mismatch_since_ns_ = -1;
+      raised_causes_.clear();
       return lifecycle_.request(rig::Request::reset);
   }
   return "unknown request";
@@ -113,7 +116,8 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     const bool rejected = status.error.rfind(kRejectedPrefix, 0) == 0;
     if (configured_ || rejected) {
       configured_ = true;
-      raise(rejected ? tt::RIG_FAULT_CONTROLLER : tt::RIG_FAULT_COMMUNICATION, "servo controller: " + status.error);
+      raise(rejected ? tt::RIG_FAULT_CONTROLLER : tt::RIG_FAULT_COMMUNICATION, rejected ? "rejected" : "communication",
+            "servo controller: " + status.error);
       tt::RigState s = last_state_;
       s.header().stamp_ns(stamp_ns);
       s.pose_valid(false);
@@ -172,7 +176,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     heartbeat_previous_ = st.heartbeat;
     heartbeat_changed_ns_ = steady_ns;
   } else if (seconds(steady_ns - heartbeat_changed_ns_) > config_.heartbeat_timeout) {
-    raise(tt::RIG_FAULT_CONTROLLER, fmt::format("servo controller heartbeat stale for more than {} s",
+    raise(tt::RIG_FAULT_CONTROLLER, "heartbeat", fmt::format("servo controller heartbeat stale for more than {} s",
                                                 config_.heartbeat_timeout));
   }
   const bool resetting = steady_ns < reset_until_ns_;
@@ -180,14 +184,15 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     const mm::AxisStatus& a = st.axis[static_cast<std::size_t>(i)];
     if (!resetting && a.fault != mm::FaultCode::none &&
         !(a.fault == mm::FaultCode::estop && lifecycle_.mode() == rig::RigMode::estop))
-      raise(tt::RIG_FAULT_CONTROLLER, fmt::format("servo controller axis {}: {}", i, mm::to_string(a.fault)));
+      raise(tt::RIG_FAULT_CONTROLLER, fmt::format("axis {} fault", i),
+            fmt::format("servo controller axis {}: {}", i, mm::to_string(a.fault)));
     const auto counts = static_cast<std::int32_t>(std::lround(a.length / mm::kLengthPerCount));
     if (counts != length_counts_previous_[static_cast<std::size_t>(i)]) {
       length_counts_previous_[static_cast<std::size_t>(i)] = counts;
       length_changed_ns_[static_cast<std::size_t>(i)] = steady_ns;
     } else if (config_.sensor_stale_time > 0 &&
                seconds(steady_ns - length_changed_ns_[static_cast<std::size_t>(i)]) > config_.sensor_stale_time) {
-      raise(tt::RIG_FAULT_CONTROLLER,
+      raise(tt::RIG_FAULT_CONTROLLER, fmt::format("axis {} frozen", i),
             fmt::format("axis {} length transducer frozen (unchanged for more than {} s)", i, config_.sensor_stale_time));
     }
   }
@@ -200,7 +205,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   s.pressure_a({p_a[0], p_a[1], p_a[2]});
   s.pressure_b({p_b[0], p_b[1], p_b[2]});
   estimate_pose(s, length, force);
-  if (!s.pose_valid()) raise(tt::RIG_FAULT_STROKE_LIMIT, "the measured lengths have no forward-kinematics solution");
+  if (!s.pose_valid()) raise(tt::RIG_FAULT_STROKE_LIMIT, "no fk", "the measured lengths have no forward-kinematics solution");
 
   // Plausibility of the forces at rest: the described mechanism (unloaded closed form f = k l, or the
   // statics with gravity) against what the pressures say.
@@ -218,7 +223,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     if (mismatch > config_.force_mismatch_max) {
       if (force_mismatch_since_ns_ < 0) force_mismatch_since_ns_ = steady_ns;
       if (seconds(steady_ns - force_mismatch_since_ns_) >= config_.force_mismatch_time)
-        raise(tt::RIG_FAULT_FORCE_LIMIT,
+        raise(tt::RIG_FAULT_FORCE_LIMIT, "force mismatch",
               fmt::format("measured forces disagree with the described mechanism at rest by {:.1f} N (broken spring "
                           "or unexpected load?)",
                           mismatch));
@@ -233,7 +238,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   if (lifecycle_.enabled() && command_) {
     const bool moving = to_vec(command_->length_rate_commanded()).cwiseAbs().maxCoeff() > rig::kMovingRate;
     if (rig::command_timed_out(moving, seconds(steady_ns - command_steady_ns_), config_.command_timeout))
-      raise(tt::RIG_FAULT_COMMAND_TIMEOUT,
+      raise(tt::RIG_FAULT_COMMAND_TIMEOUT, "timeout",
             fmt::format("no command for more than {} s while moving; holding", config_.command_timeout));
   }
 
@@ -254,7 +259,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
                          to_vec(command_->length_rate_commanded()));
       const Vec3 ff = to_vec(command_->force_feedforward());
       if (!safe.finite || !ff.allFinite()) {
-        raise(tt::RIG_FAULT_INTERNAL, "a non-finite command reached the bridge");
+        raise(tt::RIG_FAULT_INTERNAL, "non-finite", "a non-finite command reached the bridge");
       } else {
         target_length = safe.length;
         target_rate = safe.rate;
@@ -276,7 +281,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
         out.write = *image.value;
         ++commands_written_;
       } else {
-        raise(tt::RIG_FAULT_INTERNAL, "command not encodable: " + image.error);
+        raise(tt::RIG_FAULT_INTERNAL, "encode", "command not encodable: " + image.error);
       }
     }
   }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "tt/core/statics.hpp"
@@ -79,7 +80,7 @@ class BridgeCore {
   [[nodiscard]] long commands_written() const { return commands_written_; }
 
  private:
-  void raise(std::uint32_t bits, const std::string& reason);
+  void raise(std::uint32_t bits, const std::string& cause, const std::string& reason);
   void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
   modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
 
@@ -108,6 +109,7 @@ class BridgeCore {
   std::int64_t reset_until_ns_{0};
   std::uint16_t host_heartbeat_{0};
   long commands_written_{0};
+  std::set<std::string> raised_causes_{};  ///< since the last reset
   // last measurement, for the states published after the connection is lost
   tt::RigState last_state_{};
 };
