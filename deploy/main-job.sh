@@ -40,13 +40,14 @@ launch "$root/deploy/deployments/main-job-quasistatic.json" >quasistatic.log 2>&
 if [ $hydraulic -eq 1 ]; then
   launch "$root/deploy/deployments/main-job-hydraulic.json" >hydraulic.log 2>&1 || {
     echo "main-job: the hydraulic run failed (see $out/hydraulic.log)" >&2; status=1; }
-  grep -A20 '^\[mission\] ==' hydraulic.log | sed 's/^\[mission\] //' | grep -v "^/" || true
+  sed -n 's/^\[mission\] //p' hydraulic.log | grep -Ev '^(\[|[0-9]{4}-[0-9]{2}-[0-9]{2}|/)' || true
 fi
 launch "$root/deploy/deployments/main-job.json" >main-job.log 2>&1 || {
   echo "main-job: the main run failed (see $out/main-job.log)" >&2; status=1; }
 command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
 
 # The mission's own printout, then the summary's path last.
-sed -n 's/^\[mission\] //p' main-job.log | grep -v '^\[' | grep -v '^/' || true
+# (its log lines, stamped, are in main-job.log; what it prints for people is not)
+sed -n 's/^\[mission\] //p' main-job.log | grep -Ev '^(\[|[0-9]{4}-[0-9]{2}-[0-9]{2}|/)' || true
 [ -f summary.json ] && echo "$out/summary.json"
 exit $status
