@@ -14,7 +14,7 @@ tt_warnings(tt_mcap_test)
 gtest_discover_tests(tt_mcap_test PROPERTIES LABELS unit)
 
 add_executable(tt_record_test record_test.cpp)
-target_sources(tt_record_test PRIVATE process.hpp)
+target_sources(tt_record_test PRIVATE process.hpp work_dir.hpp)
 target_link_libraries(tt_record_test PRIVATE tt::mcap tt::recording tt::dds tt::test_samples nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(tt_record_test PRIVATE
@@ -29,15 +29,16 @@ tt_warnings(tt_record_test)
 add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55)
 set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_record_shm)
 # One ctest entry for the whole binary: its tests share one recording (made once, in SetUpTestSuite) and its
-# domains, so they must not run as parallel processes.
+# domains, so they must not run as parallel processes. Measured here: 9 s (the sim-time replay waits for an
+# acknowledgment per sample, up to one 100 ms heartbeat period of the local profile); the timeout is for a hang.
 add_test(NAME record_replay COMMAND tt_record_test)
-set_tests_properties(record_replay PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 180)
+set_tests_properties(record_replay PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 60)
 
 # Replay regression tests (label replay; domains 56..58): tests/record/data/loop_eq32.mcap, a recording of the
 # sim-time loop made by tests/record/rerecord.sh, replayed into tt-ik and into tt-twin and compared with what
 # they published when it was recorded.
 add_executable(tt_replay_regression_test replay_regression_test.cpp)
-target_sources(tt_replay_regression_test PRIVATE replay_compare.hpp)
+target_sources(tt_replay_regression_test PRIVATE replay_compare.hpp work_dir.hpp)
 target_link_libraries(tt_replay_regression_test PRIVATE tt::mcap tt::dds tt::msgs tt::test_samples tt::test_support
                       nlohmann_json::nlohmann_json spdlog::spdlog GTest::gtest_main)
 target_compile_definitions(tt_replay_regression_test PRIVATE
@@ -51,6 +52,6 @@ add_dependencies(tt_replay_regression_test tt-replay tt-twin tt-ik)
 tt_warnings(tt_replay_regression_test)
 add_test(NAME replay_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 56 57 58)
 set_tests_properties(replay_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_replay_shm)
-# One ctest entry: the twin runs reuse their domains one after another.
+# One ctest entry: the twin runs reuse their domains one after another. Measured here: 6 s.
 add_test(NAME replay_regression COMMAND tt_replay_regression_test)
-set_tests_properties(replay_regression PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_replay_shm TIMEOUT 300)
+set_tests_properties(replay_regression PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_replay_shm TIMEOUT 90)

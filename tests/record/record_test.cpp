@@ -26,6 +26,7 @@
 #include "tt/msgs/TwinTruthPubSubTypes.h"
 #include "tt/msgs/topics.hpp"
 #include "tt/record/topics.hpp"
+#include "work_dir.hpp"
 
 namespace {
 
@@ -80,13 +81,11 @@ template <class T> json to_json(const T& value) {
 }
 
 fs::path work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("tt_record_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = tt::test::make_work_dir("tt_record_test_");
   return dir;
 }
+::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new tt::test::RemoveWorkDirOnSuccess{work_dir()});
 
 tt::dds::DdsOptions dds(int domain) {
   tt::dds::DdsOptions o;
@@ -325,7 +324,10 @@ TEST_F(BadFile, TruncatedIsReportedAndTheIntactPartReplayed) {
 TEST_F(BadFile, BadCrcNotMcapAndUnknownSchemaGiveAClearMessage) {
   const auto r = tt::mcap::Reader::open(file_);
   const auto& chunk = r.chunk_indexes().at(0);
-  fs::path crc = make("bad_crc.mcap", [&](auto& b) { b[chunk.chunk_start_offset + chunk.chunk_length - 10] ^= 0x10; });
+  // The chunk's stored uncompressed_crc (after opcode, length and three u64 fields) is damaged: a flipped bit
+  // inside the zstd data can land where the decompressed bytes do not change (then only the data section CRC,
+  // which the Node reader does not check, sees it), so which reader notices would depend on the recording.
+  fs::path crc = make("bad_crc.mcap", [&](auto& b) { b[chunk.chunk_start_offset + 1 + 8 + 3 * 8] ^= 0x10; });
   auto [crc_code, crc_out] = tt::test::run(with({TT_REPLAY_EXE, crc.string(), "--wait-readers", "0"}, dds_args(55)),
                                            work_dir() / "bad.log");
   EXPECT_EQ(crc_code, 2) << crc_out;

@@ -37,6 +37,7 @@
 #include "tt/msgs/SetpointPubSubTypes.h"
 #include "tt/msgs/TwinTruthPubSubTypes.h"
 #include "tt/msgs/topics.hpp"
+#include "work_dir.hpp"
 
 namespace {
 
@@ -59,13 +60,11 @@ const Tolerance kTwinTolerance{.absolute = 1e-9, .relative = 1e-7};
 const Tolerance kIkTolerance{.absolute = 1e-9, .relative = 0.0};
 
 fs::path work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("tt_replay_regression_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = tt::test::make_work_dir("tt_replay_regression_");
   return dir;
 }
+::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new tt::test::RemoveWorkDirOnSuccess{work_dir()});
 
 std::map<std::string, std::string> loop_env(int domain, const fs::path& mechanism) {
   return {{"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
