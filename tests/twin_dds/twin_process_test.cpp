@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <cmath>
@@ -185,8 +186,16 @@ double blend(double u) {
 
 // --- (a) the transport does not change the physics --------------------------------------------------------
 
-TEST(TwinProcess, LockstepStatesEqualAnOfflineRunOfTheSameCommands) {
-  const tt::dynamics::Model model = default_model();
+// Tolerances of the comparison with the independent schedule run.
+struct Agreement {
+  double position;  ///< centroid and actuator lengths [m]
+  double velocity;  ///< [m/s]
+  double tension;   ///< [N]
+};
+
+void lockstep_equals_offline(int domain, tt::dynamics::ActuatorModel actuator, const Agreement& tol) {
+  tt::dynamics::Model model = default_model();
+  model.actuator.model = actuator;
   const StartUp start = start_up(model);
   // A 2 ms command stream like tt-ik's: from the start-up hold to the lengths of another centroid and back
   // out to a third, each command's rate the slope to the next, so that its first-order hold is the piecewise
@@ -206,7 +215,7 @@ TEST(TwinProcess, LockstepStatesEqualAnOfflineRunOfTheSameCommands) {
     l_knot.push_back(length_at(t_knot.back()));
   }
 
-  TwinUnderTest twin(70);
+  TwinUnderTest twin(domain, {"--actuator", tt::dynamics::to_string(actuator)});
   ASSERT_TRUE(twin.connected()) << twin.child().output();
   twin.control(tt::RIG_REQUEST_ENABLE);
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ENABLED)) << twin.child().output();
@@ -246,22 +255,32 @@ TEST(TwinProcess, LockstepStatesEqualAnOfflineRunOfTheSameCommands) {
     worst_v = std::max(worst_v, max_abs(to_eigen(truth->velocity_base()) - b.v_world));
     worst_tension = std::max(worst_tension, max_abs(to_eigen(truth->cable_tension()) - b.tension));
     // What the rig's sensors report (no noise configured) is the truth.
-    EXPECT_EQ(to_eigen(twin.state->length_measured()), l);
+    ASSERT_EQ(to_eigen(twin.state->length_measured()), l);
   }
   // Same calls, same arithmetic: only round-off separates them.
   EXPECT_LT(worst_stepwise, 1e-12);
-  // rtol 1e-7 on lengths of ~0.9 m and an absolute 1e-10 m: a few 1e-7 m of global error (dynamics README);
-  // the velocities peak near 0.5 m/s; the tensions (~50 N) carry the servo's k_a = 1e5 N/m times the length
-  // error through the actuator forces.
-  EXPECT_LT(worst_r, 1e-6);
-  EXPECT_LT(worst_l, 1e-6);
-  EXPECT_LT(worst_v, 1e-5);
-  EXPECT_LT(worst_tension, 0.1);
+  EXPECT_LT(worst_r, tol.position);
+  EXPECT_LT(worst_l, tol.position);
+  EXPECT_LT(worst_v, tol.velocity);
+  EXPECT_LT(worst_tension, tol.tension);
+  std::printf("%s: max deviation from the schedule run %.2e m, %.2e m/s, %.2e N\n", tt::dynamics::to_string(actuator).c_str(),
+              std::max(worst_r, worst_l), worst_v, worst_tension);
   // The motion was real: the centroid moved by centimetres.
   const std::optional<tt::TwinTruth> last = twin.truth_at(t_knot.back());
   ASSERT_TRUE(last);
   EXPECT_GT((to_eigen(last->position_base()) - kStart).norm(), 0.03);
-  RecordProperty("max_deviation_from_schedule_run_m", std::to_string(std::max(worst_r, worst_l)));
+}
+
+TEST(TwinProcess, LockstepServoStatesEqualAnOfflineRunOfTheSameCommands) {
+  // The integrator's default tolerances (rtol 1e-7, atol 1e-10 m) over this 0.65 s run give global errors of
+  // a few 1e-10 m (measured 6e-10 m, 6e-8 m/s, 6e-5 N); the bounds leave a factor of 10 or more. The tensions
+  // (~50 N) carry k_a = 1e5 N/m times the length error through the actuator forces.
+  lockstep_equals_offline(70, tt::dynamics::ActuatorModel::servo, {1e-8, 1e-6, 1e-2});
+}
+
+TEST(TwinProcess, LockstepHydraulicStatesEqualAnOfflineRunOfTheSameCommands) {
+  // Measured 8e-10 m, 4e-8 m/s, 4e-4 N (the oil column, ~1e6 N/m per cylinder, in the forces).
+  lockstep_equals_offline(76, tt::dynamics::ActuatorModel::hydraulic, {1e-8, 1e-6, 1e-2});
 }
 
 // --- (b) command timeout ------------------------------------------------------------------------------------

@@ -385,6 +385,15 @@ struct Simulator::Impl {
     return {};
   }
 
+  // Whether the commanded rate enters the right-hand side, so that a jump in it (at a knot of a piecewise
+  // linear schedule, at every set_command of the DDS twin) is a discontinuity CVODE must not step across:
+  // the rigid constraint, and the hydraulic valve's rate feed-forward K_ff. (The servo's force sees only the
+  // length: a rate jump is a kink there, which the error control handles at no extra cost; measured.)
+  [[nodiscard]] bool rate_enters_rhs() const {
+    return model.actuator.model == ActuatorModel::rigid ||
+           (model.actuator.model == ActuatorModel::hydraulic && model.actuator.hydraulic.feedforward_gain != 0.0);
+  }
+
   AdvanceResult advance_to(double t_target) {
     AdvanceResult result{};
     if (!std::isfinite(t_target) || t_target < state.t) {
@@ -407,7 +416,7 @@ struct Simulator::Impl {
         piece_probe = probe;
         const CommandSample after = command_at(t_now);
         const bool jump = !(before.length - after.length).isZero(1e-12) ||
-                          (model.actuator.model == ActuatorModel::rigid && !(before.rate - after.rate).isZero(1e-12));
+                          (rate_enters_rhs() && !(before.rate - after.rate).isZero(1e-12));
         if (jump || edge_of_push(t_now)) needs_reinit = true;
         if (model.actuator.model == ActuatorModel::rigid && needs_reinit)
           state = project_velocity(model, state, after.rate);
@@ -476,6 +485,7 @@ struct Simulator::Impl {
     piece_probe = next_probe(state.t);
     const CommandSample after = command_at(state.t);
     if (!(before.length - after.length).isZero(1e-12)) needs_reinit = true;
+    if (rate_enters_rhs() && !(before.rate - after.rate).isZero(1e-12)) needs_reinit = true;
     if (model.actuator.model == ActuatorModel::rigid && !(before.rate - after.rate).isZero(1e-12)) {
       state = project_velocity(model, state, after.rate);
       needs_reinit = true;
