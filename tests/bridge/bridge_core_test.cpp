@@ -228,6 +228,8 @@ TEST(BridgeCore, EstopHoldsAndSetsTheEstopBit) {
   core.on_request(tt::RIG_REQUEST_ESTOP, t);
   const auto out = run(core, t, hb, 4 * kMs);
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ESTOP);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_ESTOP);
+  EXPECT_EQ(out.state->fault_text(), "e-stop");
   for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), mm::kControlEstop);
 }
 
@@ -247,6 +249,9 @@ TEST(BridgeCore, EveryCauseIsNamedOnceUntilTheReset) {
   const std::string text = out.state->fault_text();
   EXPECT_NE(text.find("no command"), std::string::npos) << text;
   EXPECT_EQ(text.find("heartbeat"), text.rfind("heartbeat")) << "named once: " << text;
+  // A second cause under a bit already set is named too.
+  for (int k = 0; k < 150; ++k, t += 2 * kMs) out = core.cycle(t, t, status_at_rest(hb, 0));  // and frozen lengths
+  EXPECT_NE(out.state->fault_text().find("transducer frozen"), std::string::npos) << out.state->fault_text();
   core.on_request(tt::RIG_REQUEST_RESET, t);
   out = run(core, t, hb, 4 * kMs);
   EXPECT_EQ(out.state->fault_flags(), 0U);

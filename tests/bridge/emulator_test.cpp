@@ -1,5 +1,7 @@
 // The emulated servo controller (tt-rig-emulator's core) driven through register images, against the hydraulic
 // twin model's own answers: holding, following, refusing, and the injected faults.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "controller.hpp"
@@ -137,6 +139,18 @@ TEST(RigEmulator, BrokenSpringChangesTheForcesAtRest) {
   const tt::Vec3 after = c.simulator().sample().force;
   EXPECT_EQ(c.simulator().model().spring_stiffness_scale, tt::Vec3(0, 1, 1));
   EXPECT_GT((after - before).cwiseAbs().maxCoeff(), 15.0) << after.transpose() << " vs " << before.transpose();
+}
+
+TEST(RigEmulator, StuckValveTripsTheFollowingErrorOnItsAxis) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.01, start, mm::kControlEnable);
+  c.stick_valve(2);
+  run(c, t, 0.5, start + tt::Vec3::Constant(0.03), mm::kControlEnable);
+  EXPECT_EQ(c.fault(2), mm::FaultCode::following_error);
+  EXPECT_LT(std::abs(c.simulator().sample().length[2] - start[2]), 1e-3) << "a stuck axis does not move";
+  EXPECT_EQ(c.fault(0), mm::FaultCode::none);
 }
 
 TEST(RigEmulatorFaults, SpecsParseAndBadOnesAreRefusedWithTheirText) {

@@ -167,14 +167,29 @@ TEST(BridgeProcess, OutOfRangeRegisterValueIsRejectedAndTheAxesDisabled) {
   EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 2: disabled", 2s)) << emulator->output();
 }
 
-TEST(BridgeProcess, RefusedConnectionsAreRetriedWithBackoff) {
+TEST(BridgeProcess, RefusedDroppedAndSlowConnectionsFaultAndAreRetried) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto emulator = tt::test::start_emulator("refuse-emulator", 15037, {"--fault", "refuse@0+1.5"});
-  auto bridge = tt::test::start_bridge("refuse-bridge", 107, 15037);
+  auto emulator = tt::test::start_emulator("conn-emulator", 15037,
+                                           {"--fault", "refuse@0+1.5", "--fault", "drop@3", "--fault", "latency:60@5"});
+  auto bridge = tt::test::start_bridge("conn-bridge", 107, 15037);
   RigPeer peer(107);
+  // Refused for 1.5 s: unconfigured (nothing published), retried with backoff of at most 2 s.
   const auto s = peer.wait_for([](const tt::RigState& x) { return x.mode() == tt::RIG_MODE_DISABLED; }, 10s);
   ASSERT_TRUE(s) << bridge->output();
   const double connected = since(t0);
   EXPECT_GT(connected, 1.5);
-  EXPECT_LT(connected, 1.5 + 2.0 + 1.0);  // backoff at most 2 s
+  EXPECT_LT(connected, 1.5 + 2.0 + 1.0);
+  // Dropped at 3 s: FAULT, reconnected, still FAULT.
+  const auto dropped = peer.wait_for([](const tt::RigState& x) { return has_fault(x, tt::RIG_FAULT_COMMUNICATION); }, 4s);
+  ASSERT_TRUE(dropped) << bridge->output();
+  EXPECT_GT(since(t0), 3.0);
+  const auto back = peer.wait_for([](const tt::RigState& x) { return x.pose_valid(); }, 3s);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->mode(), tt::RIG_MODE_FAULT);
+  peer.request(tt::RIG_REQUEST_RESET);
+  ASSERT_TRUE(peer.wait_for([](const tt::RigState& x) { return x.mode() == tt::RIG_MODE_DISABLED; }, 2s));
+  // Replies 60 ms late from 5 s on, beyond the bridge's 20 ms response timeout: FAULT again.
+  const auto slow = peer.wait_for([](const tt::RigState& x) { return has_fault(x, tt::RIG_FAULT_COMMUNICATION); }, 6s);
+  ASSERT_TRUE(slow) << bridge->output();
+  EXPECT_GT(since(t0), 5.0);
 }

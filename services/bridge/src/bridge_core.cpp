@@ -37,6 +37,7 @@ void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::
   // added even when its bit is already set, so the text names everything that went wrong.
   if (!raised_causes_.insert(cause).second) return;
   lifecycle_.raise(bits, reason);
+  fault_text_ = fault_text_.empty() ? reason : fault_text_ + "; " + reason;
 }
 
 bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns) {
@@ -61,17 +62,32 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
       return refused;
     }
     case tt::RIG_REQUEST_DISABLE: return lifecycle_.request(rig::Request::disable);
-    case tt::RIG_REQUEST_ESTOP: return lifecycle_.request(rig::Request::estop);
+    case tt::RIG_REQUEST_ESTOP: {
+      std::string refused = lifecycle_.request(rig::Request::estop);
+      if (refused.empty() && raised_causes_.insert("estop").second)
+        fault_text_ = fault_text_.empty() ? "e-stop" : fault_text_ + "; e-stop";
+      return refused;
+    }
     case tt::RIG_REQUEST_RESET:
       reset_until_ns_ = steady_ns + static_cast<std::int64_t>(config_.reset_pulse_time * 1e9);
       heartbeat_changed_ns_ = steady_ns;
       for (auto& t : length_changed_ns_) t = steady_ns;
       force_mismatch_since_ns_ = -1;
       raised_causes_.clear();
+      fault_text_.clear();
       return lifecycle_.request(rig::Request::reset);
   }
   return "unknown request";
 }
+
+void BridgeCore::on_write_failed(const std::string& error) {
+  if (!configured_) return;
+  raise(tt::RIG_FAULT_COMMUNICATION, "communication", "servo controller: " + error);
+  connected_ = false;
+  hold_valid_ = false;
+}
+
+std::string BridgeCore::fault_text() const { return fault_text_; }
 
 void BridgeCore::estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force) {
   (void)force;
@@ -123,7 +139,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
       s.pose_valid(false);
       s.mode(tt::RIG_MODE_FAULT);
       s.fault_flags(lifecycle_.faults());
-      s.fault_text(lifecycle_.fault_text());
+      s.fault_text(fault_text());
       s.last_command_seq(last_command_seq_);
       last_state_ = s;
       out.state = s;
@@ -305,7 +321,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     case rig::RigMode::estop: s.mode(tt::RIG_MODE_ESTOP); break;
   }
   s.fault_flags(lifecycle_.faults());
-  s.fault_text(lifecycle_.fault_text());
+  s.fault_text(fault_text());
   s.last_command_seq(last_command_seq_);
   s.clamped(clamped_);
   last_state_ = s;

@@ -71,9 +71,15 @@ class BridgeCore {
   [[nodiscard]] CycleOutput cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
                                   const modbus_map::Result<modbus_map::ControllerStatus>& status);
 
+  /// A write that failed in transport (the read of the same cycle worked): the link is gone, as for a failed
+  /// read (RIG_FAULT_COMMUNICATION).
+  void on_write_failed(const std::string& error);
+
   /// Connection state as the node's reconnect logic sees it.
   [[nodiscard]] bool configured() const { return configured_; }
   [[nodiscard]] const rig::RigLifecycle& lifecycle() const { return lifecycle_; }
+  /// Every fault cause since the last reset ("e-stop" included), as published in RigState.fault_text.
+  [[nodiscard]] std::string fault_text() const;
   [[nodiscard]] const BridgeConfig& config() const { return config_; }
   [[nodiscard]] const modbus_map::AxisRange& range() const { return range_; }
   /// Commands written to the controller with ENABLE set since start (the fault tests read it via logs).
@@ -110,6 +116,7 @@ class BridgeCore {
   std::uint16_t host_heartbeat_{0};
   long commands_written_{0};
   std::set<std::string> raised_causes_{};  ///< since the last reset
+  std::string fault_text_{};               ///< every cause since the last reset, in order
   // last measurement, for the states published after the connection is lost
   tt::RigState last_state_{};
 };

@@ -55,6 +55,7 @@ BridgeNode::BridgeNode(dds::Node& node, BridgeOptions options)
                                                "0.1.0", options_.core.command_timeout);
   d.header().stamp_ns(node_.clock().now_ns());
   description_.write(d);
+  client_.set_misses_allowed(options_.misses_allowed);
   node_.loop().on_data(commands_, [this] { on_commands(); });
   node_.loop().on_data(control_, [this] { on_control(); });
   node_.loop().every(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate_hz)), [this] { on_cycle(); });
@@ -81,24 +82,44 @@ void BridgeNode::on_control() {
 
 void BridgeNode::on_cycle() {
   const std::int64_t now = dds::steady_now_ns();
+  // Every transport failure (connect, read or write) pushes the next attempt out by the backoff, which only a
+  // status that was read and decoded resets: a controller that accepts and drops connections is not hammered.
+  auto back_off = [&](const std::string& error) {
+    backoff_ = backoff_ == 0.0 ? options_.backoff_min : std::min(2.0 * backoff_, options_.backoff_max);
+    next_connect_ns_ = now + static_cast<std::int64_t>(backoff_ * 1e9);
+    if (error != last_connect_error_)
+      node_.log().warn("{} (retrying in {} s, backoff up to {} s)", error, backoff_, options_.backoff_max);
+    last_connect_error_ = error;
+  };
   if (!client_.connected() && now >= next_connect_ns_) {
     std::string error;
-    if (client_.connect(error)) {
+    if (client_.connect(error))
       node_.log().info("connected to the servo controller at {}", client_.endpoint());
-      backoff_ = 0.0;
-      last_connect_error_.clear();
-    } else {
-      backoff_ = backoff_ == 0.0 ? options_.backoff_min : std::min(2.0 * backoff_, options_.backoff_max);
-      next_connect_ns_ = now + static_cast<std::int64_t>(backoff_ * 1e9);
-      if (error != last_connect_error_) node_.log().warn("{} (retrying, backoff up to {} s)", error, options_.backoff_max);
-      last_connect_error_ = error;
-    }
+    else
+      back_off(error);
   }
-  const modbus_map::Result<modbus_map::ControllerStatus> status = client_.read_status(core_.range());
+  const bool was_connected = client_.connected();
+  bool missed = false;
+  const modbus_map::Result<modbus_map::ControllerStatus> status = client_.read_status(core_.range(), &missed);
+  if (missed) {
+    // Tolerated once or twice in a row: no state, no write this cycle (the controller holds its last target;
+    // its own host watchdog is 0.1 s).
+    ++missed_cycles_;
+    return;
+  }
+  if (status.ok()) {
+    backoff_ = 0.0;
+    last_connect_error_.clear();
+  } else if (was_connected && !client_.connected()) {
+    back_off(status.error);
+  }
   CycleOutput out = core_.cycle(now, node_.clock().now_ns(), status);
   if (out.write && client_.connected()) {
     std::string error;
-    if (!client_.write_command(*out.write, error)) node_.log().warn("{}", error);
+    if (!client_.write_command(*out.write, error)) {
+      core_.on_write_failed(error);
+      back_off(error);
+    }
   }
   if (out.state) {
     if (!published_once_ || out.state->mode() != last_mode_) {

@@ -23,6 +23,7 @@ struct BridgeOptions {
   int port{1502};
   double rate_hz{500.0};
   double response_timeout{0.02};   ///< per Modbus request [s]
+  int misses_allowed{2};           ///< consecutive read timeouts tolerated before the link counts as lost
   double backoff_min{0.1};         ///< first reconnect delay [s]
   double backoff_max{2.0};         ///< [s]
 };
@@ -49,6 +50,7 @@ class BridgeNode {
   std::string last_connect_error_{};
   tt::RigMode last_mode_{tt::RIG_MODE_DISABLED};
   bool published_once_{false};
+  long missed_cycles_{0};
 };
 
 }  // namespace tt::bridge

@@ -28,6 +28,8 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --sensor-stale S        a measured length unchanged to the count this long faults; 0 off (default 0.2)
   --force-mismatch N      at rest, measured forces this far from the mechanism's fault; 0 off (default 15)
   --response-timeout S    per Modbus request (default 0.02)
+  --misses N              consecutive read timeouts tolerated (cycle skipped) before the link counts as lost
+                          (default 2)
   --time-base wall|sim    stamps (default: $TT_TIME_BASE, else wall); the bridge runs in wall time
 )";
 
@@ -63,6 +65,10 @@ int main(int argc, char** argv) {
     options.core.sensor_stale_time = args.number("--sensor-stale", options.core.sensor_stale_time);
     options.core.force_mismatch_max = args.number("--force-mismatch", options.core.force_mismatch_max);
     options.response_timeout = args.positive("--response-timeout", options.response_timeout);
+    const double misses = args.number("--misses", options.misses_allowed);
+    if (misses < 0 || misses > 100 || misses != static_cast<int>(misses))
+      throw std::invalid_argument("--misses: must be an integer in 0..100");
+    options.misses_allowed = static_cast<int>(misses);
     const char* env_base = std::getenv("TT_TIME_BASE");
     const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
     args.finish();

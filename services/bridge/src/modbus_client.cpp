@@ -43,15 +43,26 @@ void ModbusClient::close() {
   connected_ = false;
 }
 
-mm::Result<mm::ControllerStatus> ModbusClient::read_status(const mm::AxisRange& range) {
+mm::Result<mm::ControllerStatus> ModbusClient::read_status(const mm::AxisRange& range, bool* missed) {
+  if (missed != nullptr) *missed = false;
   if (!connected_) return {std::nullopt, "not connected to " + endpoint_};
   mm::InputImage regs{};
   const int n = modbus_read_input_registers(ctx_, 0, mm::kInputCount, regs.data());
   if (n != mm::kInputCount) {
-    const std::string why = std::string("read ") + endpoint_ + ": " + modbus_strerror(errno);
+    const int err = errno;
+    const std::string why = std::string("read ") + endpoint_ + ": " + modbus_strerror(err);
+    // A timeout, or the late reply to a timed-out request (wrong transaction id: EMBBADDATA), is a miss.
+    if ((err == ETIMEDOUT || err == EMBBADDATA) && missed != nullptr && misses_ < misses_allowed_) {
+      ++misses_;
+      modbus_flush(ctx_);  // a late reply must not be taken for the next one
+      *missed = true;
+      return {std::nullopt, why};
+    }
+    misses_ = 0;
     close();
     return {std::nullopt, why};
   }
+  misses_ = 0;
   mm::Result<mm::ControllerStatus> status = mm::decode_status(regs, range);
   if (!status.ok()) status.error = std::string(kRejectedPrefix) + status.error;
   return status;

@@ -24,8 +24,12 @@ class ModbusClient {
   void close();
   [[nodiscard]] bool connected() const { return connected_; }
 
-  /// Reads and decodes the status; a transport failure closes the connection.
-  [[nodiscard]] modbus_map::Result<modbus_map::ControllerStatus> read_status(const modbus_map::AxisRange& range);
+  /// Reads and decodes the status; a transport failure closes the connection. Up to `misses_allowed`
+  /// consecutive response timeouts are tolerated (a scheduling hiccup of the controller or of this host):
+  /// `*missed` is set, the connection stays open (its input flushed), and the caller skips the cycle.
+  [[nodiscard]] modbus_map::Result<modbus_map::ControllerStatus> read_status(const modbus_map::AxisRange& range,
+                                                                            bool* missed = nullptr);
+  void set_misses_allowed(int n) { misses_allowed_ = n; }
   /// Writes the holding registers; false with `error` (and the connection closed) on failure.
   bool write_command(const modbus_map::HoldingImage& image, std::string& error);
 
@@ -38,6 +42,8 @@ class ModbusClient {
   std::string endpoint_;
   _modbus* ctx_{nullptr};
   bool connected_{false};
+  int misses_allowed_{0};
+  int misses_{0};
 };
 
 }  // namespace tt::bridge
