@@ -6,8 +6,8 @@
 // Bound: the twin runs servo actuators (k_a = 1e5 N/m), the emulator the hydraulic cylinder with its valve and
 // position loop, and each is compensated by tt-ik for its own model; both track the same setpoints, so their
 // estimates differ by the sum of their tracking errors, sampled at different instants. Measured on this
-// machine (load average 7..9 from parallel builds): each twin estimate is within 2.2..5.3 mm of a bridge estimate
-// taken within +-25 ms of the same goal time; at exactly the same goal time max 3.0..6.7 mm, rms 0.4..1.5 mm.
+// machine (load average 7..9 from parallel builds): each twin estimate is within 1.7..5.3 mm of a bridge estimate
+// taken within +-25 ms of the same goal time; at exactly the same goal time max 2.2..6.7 mm, rms 0.4..1.5 mm.
 // The test allows 10 mm within +-25 ms (a few ms of scheduling delay shift a path along the circle by 1.5 mm
 // per ms; a disagreement about the centroid does not go away with the window).
 #include <gtest/gtest.h>
