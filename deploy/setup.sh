@@ -12,6 +12,7 @@ packages=(
   libmodbus-dev
   iproute2 util-linux python3
   libzstd-dev liblz4-dev nodejs
+  clang libclang-rt-14-dev
 )
 
 # The independent MCAP reader of tests/record (Foxglove's npm packages, pinned by its package-lock.json).

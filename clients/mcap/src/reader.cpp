@@ -311,6 +311,12 @@ void Reader::scan_data(ByteView file) {
       break;
     }
   }
+  for (const auto& [id, c] : channels_) {
+    if (c.schema_id != 0 && !schemas_.contains(c.schema_id)) {
+      problem(0, "channel '" + c.topic + "' names schema " + std::to_string(c.schema_id) +
+                     ", which no Schema record defines");
+    }
+  }
   if (statistics_ && statistics_->message_count != messages_.size()) {
     problem(summary_start_, "statistics count " + std::to_string(statistics_->message_count) + " messages, the data "
                                 "section holds " + std::to_string(messages_.size()) + " intact ones");
