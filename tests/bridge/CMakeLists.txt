@@ -33,6 +33,13 @@ target_compile_definitions(tt_bridge_swap_test PRIVATE
   "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 add_dependencies(tt_bridge_swap_test tt-rig-emulator tt-bridge tt-twin tt-ik tt-planner ttctl)
 tt_warnings(tt_bridge_swap_test)
-# Both tests use bridge.json's Modbus port 15021, hence the lock.
-gtest_discover_tests(tt_bridge_swap_test PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120
-                     RESOURCE_LOCK tt_bridge_port_15021)
+# The file comparison is a unit test. The goal tests both use bridge.json's Modbus port 15021, hence the lock;
+# they are listed one by one (not discovered) so that they carry two labels.
+add_test(NAME Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection
+         COMMAND tt_bridge_swap_test --gtest_filter=Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection)
+set_tests_properties(Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection PROPERTIES LABELS unit)
+foreach(swap_test Eq31CentroidOfTheBridgeAgreesWithTheTwins EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset)
+  add_test(NAME Swap.${swap_test} COMMAND tt_bridge_swap_test --gtest_filter=Swap.${swap_test})
+  set_tests_properties(Swap.${swap_test} PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120
+                       RESOURCE_LOCK tt_bridge_port_15021)
+endforeach()
