@@ -503,4 +503,32 @@ TEST(TwinProcess, DisabledRigRefusesCommandsAndHoldsItsLengths) {
   ASSERT_TRUE(twin.wait_state([&](const tt::RigState& s) { return s.last_command_seq() == seq; }));
 }
 
+// --- sensor noise ---------------------------------------------------------------------------------------------
+
+TEST(TwinProcess, SensorNoiseIsOnRigStateOnlyWithTheConfiguredDeviation) {
+  const tt::dynamics::Model model = default_model();
+  const StartUp start = start_up(model);
+  constexpr double kSigma = 1e-4;
+  TwinUnderTest twin(77, {"--sensor-noise-length", "1e-4", "--seed", "7"});
+  ASSERT_TRUE(twin.connected()) << twin.child().output();
+  // Disabled, at rest: the truth stays at the start lengths, the measurement scatters around it.
+  std::vector<double> error;
+  for (int k = 1; k <= 200; ++k) {
+    const double t = 0.01 * k;
+    ASSERT_TRUE(twin.step(t, start.hold, Vec3::Zero()));
+    const std::optional<tt::TwinTruth> truth = twin.truth_at(t);
+    ASSERT_TRUE(truth);
+    ASSERT_LT(max_abs(to_eigen(truth->actuator_length()) - start.length), 1e-8);  // never noisy
+    const Vec3 e = to_eigen(twin.state->length_measured()) - to_eigen(truth->actuator_length());
+    error.insert(error.end(), e.data(), e.data() + 3);
+  }
+  double mean = 0.0, square = 0.0;
+  for (const double e : error) mean += e / static_cast<double>(error.size());
+  for (const double e : error) square += (e - mean) * (e - mean) / static_cast<double>(error.size() - 1);
+  // 600 samples: the sample deviation within 10 % of sigma (3.5 standard errors of 2.9 %), the mean within 5
+  // standard errors (sigma / sqrt(600) = 4e-6 m) of zero. The seed is fixed, so the outcome is too.
+  EXPECT_NEAR(std::sqrt(square), kSigma, 0.1 * kSigma);
+  EXPECT_LT(std::abs(mean), 5.0 * kSigma / std::sqrt(600.0));
+}
+
 }  // namespace

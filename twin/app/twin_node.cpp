@@ -339,15 +339,21 @@ class TwinNode {
   void publish_state() {
     const dynamics::Sample s = simulator_.sample();
     const std::int64_t stamp = now_ns();
-    std::normal_distribution<double> noise_l(0.0, options_.noise_length), noise_f(0.0, options_.noise_force);
+    // (A normal distribution needs a positive standard deviation: made only when there is noise.)
     Vec3 length = s.length, force = s.force;
-    if (options_.noise_length > 0) for (int i = 0; i < 3; ++i) length[i] += noise_l(noise_);
+    if (options_.noise_length > 0) {
+      std::normal_distribution<double> noise_l(0.0, options_.noise_length);
+      for (int i = 0; i < 3; ++i) length[i] += noise_l(noise_);
+    }
     if (options_.model.actuator.model == dynamics::ActuatorModel::hydraulic) {
       // What a pressure-based load cell reports: the chamber forces, without the friction it cannot see.
       const dynamics::HydraulicParams& h = options_.model.actuator.hydraulic;
       force = s.pressure_a * h.area_a() - s.pressure_b * h.area_b();
     }
-    if (options_.noise_force > 0) for (int i = 0; i < 3; ++i) force[i] += noise_f(noise_);
+    if (options_.noise_force > 0) {
+      std::normal_distribution<double> noise_f(0.0, options_.noise_force);
+      for (int i = 0; i < 3; ++i) force[i] += noise_f(noise_);
+    }
 
     tt::RigState st;
     st.header().stamp_ns(stamp);
