@@ -213,8 +213,8 @@ def render_host(spec, base, host, out):
         script = out / f'discovery-{s.get("name", SERVER_PROFILES[i])}.sh'
         script.write_text("#!/bin/sh\n# Discovery server " + str(i) + " of " + spec.get("name", "multihost")
                           + ", listening on " + f'{s["address"]}:{s.get("port", 11811)}' + ".\n"
-                          'cd "$(dirname "$0")" && exec fastdds discovery -x "$PWD/profile.xml@'
-                          + SERVER_PROFILES[i] + '"\n')
+                          'cd "$(dirname "$0")" && exec fastdds discovery -x "'
+                          + SERVER_PROFILES[i] + '@$PWD/profile.xml"\n')
         script.chmod(0o755)
 
 

@@ -9,7 +9,7 @@
                         server does not flood every host with every participant.
     tt_multihost_super  SUPER_CLIENT: receives all discovery data the servers hold, for tools that must see every
                         topic (tt-record, `ttctl echo`, the topic list of ttctl echo).
-    tt_ds_primary,      the two discovery servers (`fastdds discovery -x FILE@tt_ds_primary`, see
+    tt_ds_primary,      the two discovery servers (`fastdds discovery -x tt_ds_primary@FILE`, see
     tt_ds_backup        deploy/multihost/README.md). They know each other, so both hold the whole graph and
                         either one alone keeps discovery working for participants that start later.
   Discovery servers carry discovery only; user data goes peer to peer over UDP unicast to the locators each
@@ -127,7 +127,7 @@
 
     <!-- The primary discovery server. Its GUID prefix is the one the clients list; its metatraffic locator is
          where it listens. It lists the backup as a remote server, so the two exchange everything they learn.
-         Run it on the host given in hosts.json: fastdds discovery -x multihost.xml@tt_ds_primary -->
+         Run it on the host given in hosts.json: fastdds discovery -x tt_ds_primary@multihost.xml -->
     <participant profile_name="tt_ds_primary">
       <rtps>
         <name>tt-ds-primary</name>

@@ -1,0 +1,166 @@
+#!/usr/bin/env bash
+# Issue 7, multi-host: three "hosts" as network namespaces (discovery servers, rig, control), joined by a bridge
+# in the servers' namespace, running the multihost profile rendered by deploy/multihost/render.py.
+#   1. the eq. 31 goal (1 period, sim time) runs end to end through tt-mission across the namespaces;
+#   2. the rig's link is cut for longer than every deadline and the participant lease: the planner aborts the
+#      running goal, the rig holds and faults; restored, the rig is seen again, still in fault until a reset,
+#      and after a reset the goal succeeds again;
+#   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
+#      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
+# Everything it makes (namespaces, links, processes, work folder) is removed on exit, also on failure.
+# All addresses live inside the namespaces; the caller's namespace gets no interface, route or address.
+# usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (not root, no ip netns)
+set -uo pipefail
+bin="${1:?usage: multihost_test.sh BIN_DIR SOURCE_DIR}"
+src="${2:?usage: multihost_test.sh BIN_DIR SOURCE_DIR}"
+
+log() { printf 'multihost: %s\n' "$*" >&2; }
+fail() { log "FAIL: $*"; exit 1; }
+skip() { log "SKIPPED: $*"; exit 77; }
+
+[ "$(id -u)" -eq 0 ] || skip "needs root to create network namespaces (ip netns)"
+command -v ip >/dev/null || skip "no ip command (iproute2)"
+command -v fast-discovery-server >/dev/null || skip "no fast-discovery-server (fastdds-tools)"
+probe="tt-mh-$$-probe"
+ip netns add "$probe" 2>/dev/null || skip "ip netns add is not permitted here"
+ip netns del "$probe"
+
+tag="tt-mh-$$"
+ns_ds="$tag-ds"; ns_rig="$tag-rig"; ns_ctl="$tag-ctl"
+work="$(mktemp -d /tmp/tt-multihost.XXXXXX)"
+pids=()
+status_on_exit=1
+cleanup() {
+  local pid
+  for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
+  sleep 0.5
+  for pid in "${pids[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
+  for ns in "$ns_ctl" "$ns_rig" "$ns_ds"; do ip netns del "$ns" 2>/dev/null; done
+  if [ "$status_on_exit" -eq 0 ]; then rm -rf "$work"; else log "logs kept in $work"; fi
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# --- the network: ds carries the bridge (the rig network's switch) and both servers' addresses ------------
+net="10.231.0"
+for ns in "$ns_ds" "$ns_rig" "$ns_ctl"; do ip netns add "$ns" || fail "ip netns add $ns"; ip -n "$ns" link set lo up; done
+ip -n "$ns_ds" link add br0 type bridge || fail "bridge"
+ip -n "$ns_ds" addr add "$net.1/24" dev br0
+ip -n "$ns_ds" addr add "$net.2/24" dev br0
+ip -n "$ns_ds" link set br0 up
+attach() {  # attach NS ADDRESS: a veth pair, host side eth0 in NS, switch side port-NAME on br0
+  local ns="$1" address="$2" port="port-${1##*-}"
+  ip link add "$port" netns "$ns_ds" type veth peer name eth0 netns "$ns" || fail "veth for $ns"
+  ip -n "$ns_ds" link set "$port" master br0 up
+  ip -n "$ns" addr add "$address/24" dev eth0
+  ip -n "$ns" link set eth0 up
+}
+attach "$ns_rig" "$net.10"
+attach "$ns_ctl" "$net.20"
+
+# --- the installation: rendered from a hosts file, as on real hosts ----------------------------------------
+cat > "$work/hosts.json" <<JSON
+{
+  "name": "mh-test",
+  "profile_file": "$src/deploy/profiles/multihost.xml",
+  "domain_id": 0,
+  "time_base": "sim",
+  "mechanism": "$src/deploy/mechanism/paper_rig.json",
+  "rig_backend": "twin",
+  "discovery_servers": [
+    {"name": "primary", "host": "ds", "address": "$net.1", "port": 11811},
+    {"name": "backup", "host": "ds", "address": "$net.2", "port": 11811}
+  ],
+  "hosts": [
+    {"name": "ds", "addresses": ["$net.1", "$net.2"]},
+    {"name": "rig", "addresses": ["$net.10"],
+     "processes": [{"name": "twin", "executable": "tt-twin", "rig": true,
+                    "args": ["--actuator", "servo", "--start", "0,0,0.5"]}]},
+    {"name": "ctl", "addresses": ["$net.20"],
+     "processes": [{"name": "ik", "executable": "tt-ik", "args": ["--mode", "dynamic"]},
+                   {"name": "planner", "executable": "tt-planner"}]}
+  ]
+}
+JSON
+python3 "$src/deploy/multihost/render.py" "$work/hosts.json" "$work/hosts" >/dev/null || fail "render.py"
+
+# run_in NS HOST CMD...: CMD in NS with HOST's environment (what tt-launch gives its children), own group.
+run_in() {
+  local ns="$1" host="$2"; shift 2
+  ip netns exec "$ns" env $(cat "$work/hosts/$host/dds.env") PATH="$bin:$PATH" TT_LOG_LEVEL=warn "$@"
+}
+start() {  # start NAME NS HOST CMD...: in the background, logged to $work/NAME.log
+  local name="$1"; shift
+  setsid bash -c 'run_in "$@"' start "$@" >"$work/$name.log" 2>&1 &
+  pids+=("$!")
+}
+export -f run_in; export work bin
+start_server() {  # start_server NAME PROFILE
+  setsid ip netns exec "$ns_ds" fast-discovery-server -x "$2@$work/hosts/ds/profile.xml" >"$work/ds-$1.log" 2>&1 &
+  pids+=("$!")
+  eval "ds_$1=$!"
+}
+ctl() { run_in "$ns_ctl" ctl "$@"; }
+
+t0=$(date +%s.%N)
+elapsed() { awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}'; }
+
+start_server primary tt_ds_primary
+start_server backup tt_ds_backup
+start rig "$ns_rig" rig "$bin/tt-launch" "$work/hosts/rig/deployment.json"
+start ik "$ns_ctl" ctl tt-ik --mode dynamic
+start planner "$ns_ctl" ctl tt-planner
+
+# --- 1. eq. 31 end to end ----------------------------------------------------------------------------------
+ctl ttctl rig state --timeout 20 >"$work/state0.json" || fail "the rig is not seen from the control host"
+log "rig discovered across namespaces after $(elapsed) s"
+ctl tt-mission --goals eq31 --periods 2 --max-error 0.005 --timeout 20 --out "$work/summary.json" >"$work/mission.log" 2>&1 \
+  || { cat "$work/mission.log" >&2; fail "tt-mission eq31 across hosts"; }
+# Two periods: tt-mission scores after the first. An empty score would pass --max-error vacuously.
+jq -e '.trajectories[0].name == "eq31" and .trajectories[0].samples > 100' "$work/summary.json" >/dev/null \
+  || fail "eq. 31 was not scored: $(cat "$work/summary.json")"
+log "eq. 31 across hosts: $(jq -c '{e: [.trajectories[0] | .samples, .max_error_m, .rms_error_m], latency_us}' "$work/summary.json")"
+
+# --- 2. cut link ---------------------------------------------------------------------------------------------
+# In sim time the end of the mission's command stream trips the rig's command timeout: reset, then enable.
+ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset before the cut"
+ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable before the cut"
+ctl ttctl goal circle --height 0.5 --periods 200 --wait --timeout 10 >"$work/goal-cut.jsonl" 2>"$work/goal-cut.log" &
+goal_pid=$!
+for _ in $(seq 100); do grep -q '"executing"' "$work/goal-cut.jsonl" && break; sleep 0.1; done
+grep -q '"executing"' "$work/goal-cut.jsonl" || fail "the long goal never executed"
+sleep 0.5
+ip -n "$ns_ds" link set port-rig down
+log "rig link cut at $(elapsed) s"
+sleep 4   # > command timeout 0.2 s, planner rig timeout 0.5 s, deadlines 0.1 s, participant lease 3 s
+wait "$goal_pid"; goal_status=$?
+[ "$goal_status" -eq 5 ] || fail "the goal did not abort on the cut link (ttctl goal exit $goal_status)"
+log "planner aborted: $(grep -o '"reason":"[^"]*"' "$work/goal-cut.jsonl" | tail -1)"
+ip -n "$ns_ds" link set port-rig up
+log "rig link restored at $(elapsed) s"
+seen=0
+for _ in $(seq 30); do
+  if ctl ttctl rig state --timeout 2 >"$work/state-after.json" 2>/dev/null; then seen=1; break; fi
+done
+[ "$seen" -eq 1 ] || fail "the rig is not seen again after the link came back"
+log "rig seen again at $(elapsed) s: $(jq -c '.state | {mode}' "$work/state-after.json")"
+jq -e '.state.mode == "fault"' "$work/state-after.json" >/dev/null || fail "the rig did not fault on the cut (state: $(cat "$work/state-after.json"))"
+ctl ttctl rig enable --timeout 3 >/dev/null 2>&1 && fail "ENABLE from FAULT was accepted without a reset"
+ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset after the cut"
+# The rig starts this one from where it held at the cut, not from rest at the start: a looser bound (seen: 8 mm).
+ctl tt-mission --goals eq31 --periods 2 --max-error 0.02 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
+  || { cat "$work/mission-after.log" >&2; fail "eq31 after the link came back and a reset"; }
+log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .samples, .max_error_m, .rms_error_m]' "$work/summary-after.json")"
+
+# --- 3. discovery server failover -------------------------------------------------------------------------
+kill -TERM -- "-$ds_primary"; wait "$ds_primary" 2>/dev/null
+log "primary discovery server stopped at $(elapsed) s"
+ctl ttctl rig state --timeout 10 >"$work/state-backup.json" || fail "a new participant does not discover the rig through the backup"
+log "a participant started after the primary's loss discovered the rig (backup)"
+kill -TERM -- "-$ds_backup"; wait "$ds_backup" 2>/dev/null
+ctl ttctl rig state --timeout 4 >/dev/null 2>&1 && fail "discovered the rig with no discovery server running: discovery is not the servers'"
+log "with no server, a new participant discovers nothing (as expected)"
+
+ip link show | grep -q "$tag\|port-rig\|port-ctl" && fail "a link of ours appeared in the caller's namespace"
+status_on_exit=0
+log "PASS in $(elapsed) s"
