@@ -1,6 +1,6 @@
 // MCAP writing and reading of RigState-sized samples (the largest periodic topic, 288 bytes on the wire):
 // messages per second through tt::mcap's writer per compression, and the file's bytes per message.
-// The DDS side (what tt-record sustains end to end, replay timing error) is not measured here yet.
+// The DDS side (what tt-record sustains end to end, replay timing error): bench_record_dds.cpp.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
