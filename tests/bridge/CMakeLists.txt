@@ -43,3 +43,14 @@ foreach(swap_test Eq31CentroidOfTheBridgeAgreesWithTheTwins EmulatorKilledMidGoa
   set_tests_properties(Swap.${swap_test} PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120
                        RESOURCE_LOCK tt_bridge_port_15021)
 endforeach()
+
+# Command lines (unit: the processes refuse bad options before any network or DDS entity exists).
+add_executable(tt_bridge_cli_test cli_test.cpp)
+target_link_libraries(tt_bridge_cli_test PRIVATE tt::test_support GTest::gtest_main)
+target_compile_definitions(tt_bridge_cli_test PRIVATE
+  "TT_RIG_EMULATOR=\"$<TARGET_FILE:tt-rig-emulator>\""
+  "TT_BRIDGE=\"$<TARGET_FILE:tt-bridge>\""
+  "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
+add_dependencies(tt_bridge_cli_test tt-rig-emulator tt-bridge)
+tt_warnings(tt_bridge_cli_test)
+gtest_discover_tests(tt_bridge_cli_test PROPERTIES LABELS unit)

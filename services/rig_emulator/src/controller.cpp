@@ -18,6 +18,13 @@ dynamics::Simulator make_simulator(const ControllerOptions& o) {
   dynamics::validate(o.model);
   Vec3 force = Vec3::Zero();
   const dynamics::State start = dynamics::equilibrium_state(o.model, o.r_start_world, &force);
+  const ActuatorLimits& lim = o.model.mechanism.actuator;
+  const Vec3 length = dynamics::make_sample(o.model, start, {}).length;
+  if (!length.allFinite() || length.minCoeff() < lim.length_min || length.maxCoeff() > lim.length_max)
+    throw std::invalid_argument("start centroid (" + std::to_string(o.r_start_world[0]) + ", " +
+                                std::to_string(o.r_start_world[1]) + ", " + std::to_string(o.r_start_world[2]) +
+                                ") m needs actuator lengths outside the stroke [" + std::to_string(lim.length_min) +
+                                ", " + std::to_string(lim.length_max) + "] m");
   const Vec3 hold = dynamics::holding_command(o.model, start, force);
   return dynamics::Simulator(o.model, start, dynamics::CommandSchedule::constant(hold));
 }
