@@ -10,7 +10,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   libmodbus-dev
-  iproute2 util-linux python3
+  iproute2 util-linux python3 jq
   libzstd-dev liblz4-dev nodejs
   clang libclang-rt-14-dev
 )
