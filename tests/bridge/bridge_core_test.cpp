@@ -115,7 +115,7 @@ TEST(BridgeCore, CommandTimeoutFaultsOnlyWhenTheLastCommandMoves) {
   core.on_command(command(1, 0.85, 0.0), t);
   auto out = run(core, t, hb, 500 * kMs);
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED) << "a stream may end at rest";
-  core.on_command(command(2, 0.85, 1e-3), t);
+  core.on_command(command(2, 0.85, 1e-2), t);
   out = run(core, t, hb, 40 * kMs);
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED);
   out = run(core, t, hb, 20 * kMs);
@@ -241,7 +241,7 @@ TEST(BridgeCore, EveryCauseIsNamedOnceUntilTheReset) {
   std::uint16_t hb = 0;
   run(core, t, hb, 10 * kMs);
   core.on_request(tt::RIG_REQUEST_ENABLE, t);
-  core.on_command(command(1, 0.85, 1e-3), t);
+  core.on_command(command(1, 0.85, 1e-2), t);
   run(core, t, hb, 100 * kMs);  // the moving stream stopped: timeout
   tt::bridge::CycleOutput out;
   for (int k = 0; k < 60; ++k, t += 2 * kMs) out = core.cycle(t, t, status_at_rest(hb, k % 2));  // heartbeat stuck
