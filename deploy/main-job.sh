@@ -44,7 +44,7 @@ if [ $hydraulic -eq 1 ]; then
 fi
 launch "$root/deploy/deployments/main-job.json" >main-job.log 2>&1 || {
   echo "main-job: the main run failed (see $out/main-job.log)" >&2; status=1; }
-command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+bash "$root/tests/dds/clean_shm.sh" 17 18 19 >/dev/null  # shared-memory files a killed participant left
 
 # The mission's own printout, then the summary's path last.
 # (its log lines, stamped, are in main-job.log; what it prints for people is not)

@@ -27,6 +27,6 @@ else
   ctest --test-dir "$build" --output-on-failure -L 'dds|replay' || status=1
 fi
 
-# Shared-memory segments that a killed participant could not remove.
-command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+# Shared-memory files that a killed participant could not remove (fastdds shm clean, plus unmapped port files).
+bash "$root/tests/dds/clean_shm.sh" $(seq 0 232) >/dev/null
 exit $status
