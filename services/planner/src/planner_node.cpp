@@ -191,10 +191,7 @@ void PlannerNode::on_watchdog() {
     char reason[128];
     std::snprintf(reason, sizeof reason, "the rig has been silent for %.3f s (deadline %.3f s)", silent,
                   options_.rig_timeout);
-    if (const auto u = runner_.abort(reason)) {
-      node_.log().error("goal '{}' aborted: {}", u->id, u->reason);
-      publish(*u);
-    }
+    if (const auto u = runner_.abort(reason)) publish(*u);
     awaiting_rig_ = false;
     return;
   }
