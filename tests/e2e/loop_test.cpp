@@ -83,15 +83,18 @@ class ControlLoop : public ::testing::Test {
     return loop_->run_until([&] { return state_ && state_->mode() == expected; }, 10s);
   }
 
-  // Processes started together: the planner refuses goals ("no rig ...") until it has heard from the rig.
-  void send_goal(tt::Goal goal) {
+  // Processes started together: the planner refuses goals ("no rig ...") until it has heard from the rig, and
+  // a goal sent right after our enable can reach it before the rig's enabled state ("the rig is disabled").
+  void send_goal(tt::Goal goal, bool retry_disabled = true) {
     goal_id_ = goal.goal_id();
     setpoints_seen_ = 0;
     for (int attempt = 0; attempt < 50; ++attempt) {
       last_status_.reset();
       goals_->write(goal);
       if (!loop_->run_until([this] { return last_status_.has_value(); }, 5s)) return;
-      if (last_status_->state() != tt::GOAL_STATE_REJECTED || last_status_->reason().rfind("no rig", 0) != 0) return;
+      const std::string& why = last_status_->reason();
+      const bool not_ready = why.rfind("no rig", 0) == 0 || (retry_disabled && why.rfind("the rig is disabled", 0) == 0);
+      if (last_status_->state() != tt::GOAL_STATE_REJECTED || !not_ready) return;
       loop_->run_until([] { return false; }, 200ms);
     }
   }
@@ -161,7 +164,7 @@ TEST_F(ControlLoop, GoalOutsideTheWorkspaceIsRejectedWithItsReasonAndNoSetpoint)
 
 TEST_F(ControlLoop, GoalOnADisabledRigIsRejected) {
   start(92);
-  send_goal(circle("disabled", 1));
+  send_goal(circle("disabled", 1), /*retry_disabled=*/false);
   ASSERT_TRUE(wait_for(tt::GOAL_STATE_REJECTED, 10s));
   EXPECT_NE(last_status_->reason().find("disabled"), std::string::npos) << last_status_->reason();
 }
