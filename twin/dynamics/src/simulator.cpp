@@ -318,28 +318,8 @@ struct Simulator::Impl {
     return std::isfinite(stop) ? 0.5 * (t_now + stop) : t_now + 1.0;
   }
 
-  void accumulate() {
-    if (!initialised) return;
-    long v = 0;
-    CVodeGetNumSteps(cvode, &v);
-    done.steps += v;
-    CVodeGetNumRhsEvals(cvode, &v);
-    done.rhs_evaluations += v;
-    CVodeGetNumJacEvals(cvode, &v);
-    done.jacobian_evaluations += v;
-    CVodeGetNumLinRhsEvals(cvode, &v);
-    done.jacobian_rhs_evaluations += v;
-    CVodeGetNumGEvals(cvode, &v);
-    done.root_evaluations += v;
-    CVodeGetNumErrTestFails(cvode, &v);
-    done.error_test_failures += v;
-    CVodeGetNumNonlinSolvConvFails(cvode, &v);
-    done.nonlinear_convergence_failures += v;
-  }
-
-  [[nodiscard]] SolverStatistics statistics() const {
-    SolverStatistics s = done;
-    if (!initialised) return s;
+  // The counters of the current CVODE run added to `s` (they restart at every re-initialisation).
+  void add_current_counts(SolverStatistics& s) const {
     long v = 0;
     CVodeGetNumSteps(cvode, &v);
     s.steps += v;
@@ -355,6 +335,16 @@ struct Simulator::Impl {
     s.error_test_failures += v;
     CVodeGetNumNonlinSolvConvFails(cvode, &v);
     s.nonlinear_convergence_failures += v;
+  }
+
+  void accumulate() {
+    if (initialised) add_current_counts(done);
+  }
+
+  [[nodiscard]] SolverStatistics statistics() const {
+    SolverStatistics s = done;
+    if (!initialised) return s;
+    add_current_counts(s);
     CVodeGetLastStep(cvode, &s.last_step);
     CVodeGetLastOrder(cvode, &s.last_order);
     return s;
