@@ -13,6 +13,7 @@ packages=(
   iproute2 util-linux python3 jq
   libzstd-dev liblz4-dev nodejs
   clang libclang-rt-14-dev
+  openssl tcpdump
 )
 
 # The independent MCAP reader of tests/record (Foxglove's npm packages, pinned by its package-lock.json).
