@@ -113,6 +113,47 @@ TEST(SetpointIk, RestartsAtRestOnNewGoalBackwardStampLongGapAndPayloadChange) {
   EXPECT_TRUE(strict.on_setpoint(at(kEpochNs + kPeriodNs, rest(kHome), "other")).restarted) << "new goal id";
 }
 
+TEST(SetpointIk, ARepeatedSetpointMidMotionGetsTheSameCommandAndLeavesTheStreamAsWithoutIt) {
+  // The planner re-sends a setpoint whose state has not come back (sim time). The oracle is a second SetpointIk
+  // fed the same stream without the repeats.
+  SetpointIk with_repeats{paper_servo_model()};
+  SetpointIk without{paper_servo_model()};
+  const Vec3 r1{0.15, -0.1, 0.62};
+  for (int k = 0; k <= 300; ++k) {
+    const SetpointInput sp = at(kEpochNs + k * kPeriodNs, move(kHome, r1, 0.6, k * 2e-3));
+    const SetpointAnswer a = with_repeats.on_setpoint(sp);
+    const SetpointAnswer b = without.on_setpoint(sp);
+    ASSERT_TRUE(a.accepted() && b.accepted()) << k << ": " << a.reason_text << b.reason_text;
+    ASSERT_LT((a.command->length_commanded - b.command->length_commanded).norm(), 1e-12) << k;
+    ASSERT_LT((a.command->length_rate_commanded - b.command->length_rate_commanded).norm(), 1e-12) << k;
+    if (k % 50 == 25) {  // mid-motion: the centroid moves at up to 0.4 m/s here
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        const SetpointAnswer r = with_repeats.on_setpoint(sp);
+        ASSERT_TRUE(r.accepted()) << k << ": " << r.reason_text;
+        EXPECT_TRUE(r.repeated);
+        EXPECT_FALSE(r.restarted);
+        EXPECT_FALSE(r.report);
+        EXPECT_EQ(r.command->length_commanded, a.command->length_commanded);
+        EXPECT_EQ(r.command->length_rate_commanded, a.command->length_rate_commanded);
+        EXPECT_EQ(r.command->force_feedforward, a.command->force_feedforward);
+      }
+    }
+  }
+}
+
+TEST(SetpointIk, ASetpointAtTheSameStampWithAnotherCentroidIsNoRepeat) {
+  SetpointIk ik{paper_servo_model()};
+  const Vec3 r1{0.15, -0.1, 0.62};
+  for (int k = 0; k <= 100; ++k)
+    ASSERT_TRUE(ik.on_setpoint(at(kEpochNs + k * kPeriodNs, move(kHome, r1, 0.6, k * 2e-3))).accepted());
+  const std::int64_t last_ns = kEpochNs + 100 * kPeriodNs;
+  const SetpointAnswer moved = ik.on_setpoint(at(last_ns, move(kHome, r1, 0.6, 0.2 + 1e-4)));
+  EXPECT_FALSE(moved.repeated);
+  EXPECT_TRUE(moved.restarted) << "stamp did not advance";
+  const SetpointAnswer other_goal = ik.on_setpoint(at(last_ns, move(kHome, r1, 0.6, 0.2 + 1e-4), "other"));
+  EXPECT_FALSE(other_goal.repeated) << "a repeat is of the same goal";
+}
+
 TEST(SetpointIk, ANewGoalWithoutAGapContinuesTheOrientationAsOneLongGoalWould) {
   // Two goals back to back give the same commands as one goal over the same setpoints (the time re-basing
   // costs at most rounding).

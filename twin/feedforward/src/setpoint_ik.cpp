@@ -200,6 +200,13 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   if (setpoint.payload_mass < 0.0)
     return reject(IkReason::internal, format("payload_mass = %g kg must be >= 0", setpoint.payload_mass));
 
+  if (is_repeat(setpoint)) {
+    out.repeated = true;
+    out.command = track_->last_command;
+    out.evaluation = track_->last_evaluation;
+    return out;
+  }
+
   const FeedForwardModel& model = model_with_payload(setpoint.payload_mass);
   const Mechanism& mech = model.mechanism;
   const Wrench load = static_load(model);
@@ -232,7 +239,8 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   if (options_.mode == IkMode::quasi_static) {
     out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
     next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
-                 .payload_mass = setpoint.payload_mass, .last_point = point, .state = {}};
+                 .payload_mass = setpoint.payload_mass, .last_point = point, .state = {},
+                 .last_command = {}, .last_evaluation = {}};
     e = quasi_static(model, point);
   } else {
     std::string why;
@@ -260,7 +268,8 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
       }
       e = evaluate(model, state, point);
       next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
-                   .payload_mass = setpoint.payload_mass, .last_point = point, .state = state};
+                   .payload_mass = setpoint.payload_mass, .last_point = point, .state = state,
+                   .last_command = {}, .last_evaluation = {}};
     } else {
       if (out.first_of_goal) {
         // The stream goes on without a gap, so does the platform's motion: keep its orientation state (a start
@@ -321,8 +330,18 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   out.command = IkCommand{.length_commanded = e.length_commanded,
                           .length_rate_commanded = e.length_commanded_rate,
                           .force_feedforward = e.force};
+  next->last_command = *out.command;
+  next->last_evaluation = e;
   track_ = std::move(next);
   return out;
+}
+
+bool SetpointIk::is_repeat(const SetpointInput& setpoint) const {
+  if (!track_ || after_rejection_) return false;
+  const CentroidSample& last = track_->last_point.centroid;
+  return setpoint.stamp_ns == track_->last_ns && setpoint.goal_id == track_->goal_id &&
+         setpoint.payload_mass == track_->payload_mass && setpoint.centroid.position == last.position &&
+         setpoint.centroid.velocity == last.velocity && setpoint.centroid.acceleration == last.acceleration;
 }
 
 void SetpointIk::decide_report(const SetpointInput& setpoint, SetpointAnswer& out) {
@@ -332,6 +351,7 @@ void SetpointIk::decide_report(const SetpointInput& setpoint, SetpointAnswer& ou
   const bool periodic_due = setpoint.stamp_ns < last_report_ns_ ||
                             static_cast<double>(setpoint.stamp_ns - last_report_ns_) * 1e-9 >= options_.report_period;
   out.report = !out.accepted() || out.restarted || out.first_of_goal || last_verdict_ != verdict || periodic_due;
+  if (out.repeated) out.report = false;  // its status went out with the first answer
   if (out.report) last_report_ns_ = setpoint.stamp_ns;
   last_verdict_ = std::move(verdict);
 }

@@ -16,6 +16,11 @@
 // orientation oscillation uncompensated: 0.44 mm instead of 3 um on the servo twin, setpoint_ik_twin_test).
 // Quasi-static mode answers each setpoint on its own with quasi_static().
 //
+// A repeat of the last accepted setpoint (same goal, stamp, payload and centroid: the planner re-sends a setpoint
+// whose state has not come back) is answered with the same command and leaves the state alone. Treating it as a
+// stamp that did not advance would restart the feed-forward at rest in mid-motion, where the command it gives
+// breaks the speed limits (seen across hosts after a lost link).
+//
 // Checks (all violations are named in reason_text; `reason` is the first in this order):
 //   not_finite        NaN or infinity in the setpoint (or its payload), or in the result
 //   no_equilibrium    loaded statics has no converged solution at the setpoint's centroid
@@ -106,6 +111,7 @@ struct SetpointAnswer {
   std::optional<IkCommand> command;  ///< present exactly when reason == ok
   bool restarted{false};  ///< this setpoint (re)started the feed-forward at rest (first setpoint, gap, ...)
   bool first_of_goal{false};  ///< its goal id differs from the previous accepted setpoint's
+  bool repeated{false};   ///< a repeat of the last accepted setpoint, answered with the same command
   bool report{false};     ///< worth an IkStatus: every rejection; acceptances on a change, a (re)start, a new goal, periodically
   Evaluation evaluation;  ///< what the feed-forward computed (for logs and tests); meaningless if not_finite
   [[nodiscard]] bool accepted() const { return reason == IkReason::ok; }
@@ -134,7 +140,10 @@ class SetpointIk {
     double payload_mass{0.0};
     PathPoint last_point;
     OrientationState state;
+    IkCommand last_command;     // what the setpoint at last_ns got (a repeat gets it again)
+    Evaluation last_evaluation;
   };
+  [[nodiscard]] bool is_repeat(const SetpointInput& setpoint) const;
   [[nodiscard]] SetpointAnswer answer(const SetpointInput& setpoint);
   [[nodiscard]] const FeedForwardModel& model_with_payload(double payload_mass);
   void decide_report(const SetpointInput& setpoint, SetpointAnswer& out);
