@@ -27,3 +27,12 @@ target_link_libraries(tt_twin_offline_test PRIVATE Eigen3::Eigen nlohmann_json::
 tt_warnings(tt_twin_offline_test)
 add_test(NAME tt_twin_offline_cli COMMAND tt_twin_offline_test $<TARGET_FILE:tt-twin>)
 set_tests_properties(tt_twin_offline_cli PROPERTIES LABELS unit)
+
+# The compiled SUNDIALS vector and matrix kernels (a private part of tt_dynamics) against SUNDIALS' own.
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+add_executable(tt_dynamics_sundials_ops_test sundials_ops_test.cpp)
+target_include_directories(tt_dynamics_sundials_ops_test PRIVATE ${PROJECT_SOURCE_DIR}/twin/dynamics/src)
+target_link_libraries(tt_dynamics_sundials_ops_test PRIVATE tt::dynamics SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunmatrixdense_shared GTest::gtest_main)
+tt_warnings(tt_dynamics_sundials_ops_test)
+gtest_discover_tests(tt_dynamics_sundials_ops_test PROPERTIES LABELS unit)

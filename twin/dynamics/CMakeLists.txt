@@ -6,7 +6,8 @@ add_library(tt_dynamics
   src/model.cpp
   src/dynamics.cpp
   src/simulator.cpp
-  src/eigen_dense_solver.cpp)
+  src/eigen_dense_solver.cpp
+  src/compiled_sundials_ops.cpp)
 add_library(tt::dynamics ALIAS tt_dynamics)
 target_include_directories(tt_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -14,6 +14,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "compiled_sundials_ops.hpp"
 #include "eigen_dense_solver.hpp"
 #include "tt/core/kinematics.hpp"
 
@@ -210,6 +211,10 @@ struct Simulator::Impl {
       release();
       throw std::runtime_error("SUNDIALS allocation failed");
     }
+    // Before CVodeInit, which clones its work vectors from y (and its saved Jacobian from `jacobian`).
+    detail::use_compiled_vector_ops(y);
+    detail::use_compiled_vector_ops(abstol);
+    detail::use_compiled_matrix_ops(jacobian);
     const IntegratorOptions& o = model.integrator;
     double* atol = N_VGetArrayPointer(abstol);
     for (int i = 0; i < 7; ++i) atol[i] = o.absolute_tolerance_position;
