@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -139,6 +140,48 @@ TEST(SetpointIk, ARepeatedSetpointMidMotionGetsTheSameCommandAndLeavesTheStreamA
       }
     }
   }
+}
+
+// A horizontal circle of radius 0.15 m at z = 0.5 m, period 1 s, its phase ramped up over the first second.
+CentroidSample circle(double t) {
+  constexpr double kRadius = 0.15, kOmega = 2.0 * std::numbers::pi, kRamp = 1.0;
+  const double phi = t < kRamp ? kOmega * t * t / (2.0 * kRamp) : kOmega * (t - kRamp / 2.0);
+  const double dphi = t < kRamp ? kOmega * t / kRamp : kOmega;
+  const double ddphi = t < kRamp ? kOmega / kRamp : 0.0;
+  const Vec3 radial{std::cos(phi), std::sin(phi), 0.0}, tangent{-std::sin(phi), std::cos(phi), 0.0};
+  return {kHome + kRadius * radial, kRadius * dphi * tangent,
+          kRadius * (ddphi * tangent - dphi * dphi * radial)};
+}
+
+TEST(SetpointIk, AStreamThatLosesSetpointsMidMotionContinuesCloseToTheUnbrokenOne) {
+  // Under load (wall time) or on a lossy link setpoints go missing for tens of milliseconds mid-motion. The
+  // default max_gap integrates the orientation across such a gap; the oracle is the unbroken stream. A restart
+  // at rest there (max_gap 10 ms) leaves the orientation oscillation uncompensated: it must differ visibly.
+  SetpointIk unbroken{paper_servo_model()};
+  SetpointIk broken{paper_servo_model()};
+  SetpointIk restarting{paper_servo_model(), {.max_gap = 0.01}};
+  double worst_continued = 0.0, worst_restarted = 0.0;
+  for (int k = 0; k <= 2500; ++k) {
+    const SetpointInput sp = at(kEpochNs + k * kPeriodNs, circle(k * 2e-3));
+    const SetpointAnswer u = unbroken.on_setpoint(sp);
+    ASSERT_TRUE(u.accepted()) << k << ": " << u.reason_text;
+    if (k > 1500 && k <= 1540) continue;  // 80 ms lost at full speed
+    const SetpointAnswer b = broken.on_setpoint(sp);
+    const SetpointAnswer r = restarting.on_setpoint(sp);
+    ASSERT_TRUE(b.accepted()) << k << ": " << b.reason_text;
+    if (k > 0) {
+      EXPECT_FALSE(b.restarted) << k;
+    }
+    if (k > 1540) {
+      worst_continued = std::max(worst_continued, (b.command->length_commanded - u.command->length_commanded).norm());
+      if (r.accepted())
+        worst_restarted = std::max(worst_restarted, (r.command->length_commanded - u.command->length_commanded).norm());
+    }
+  }
+  std::printf("after an 80 ms gap: continued |dl_cmd| <= %.3g m, restarted at rest %.3g m\n", worst_continued,
+              worst_restarted);
+  EXPECT_LT(worst_continued, 1e-6);
+  EXPECT_GT(worst_restarted, 1e-4);
 }
 
 TEST(SetpointIk, ASetpointAtTheSameStampWithAnotherCentroidIsNoRepeat) {
