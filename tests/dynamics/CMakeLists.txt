@@ -28,9 +28,10 @@ tt_warnings(tt_twin_offline_test)
 add_test(NAME tt_twin_offline_cli COMMAND tt_twin_offline_test $<TARGET_FILE:tt-twin>)
 set_tests_properties(tt_twin_offline_cli PROPERTIES LABELS unit)
 
-# The compiled SUNDIALS vector and matrix kernels (a private part of tt_dynamics) against SUNDIALS' own.
+# The compiled SUNDIALS vector and matrix kernels and the fixed-size LU (private parts of tt_dynamics) against
+# SUNDIALS and Eigen.
 find_package(SUNDIALS 6 REQUIRED CONFIG)
-add_executable(tt_dynamics_sundials_ops_test sundials_ops_test.cpp)
+add_executable(tt_dynamics_sundials_ops_test sundials_ops_test.cpp fixed_dense_solver_test.cpp)
 target_include_directories(tt_dynamics_sundials_ops_test PRIVATE ${PROJECT_SOURCE_DIR}/twin/dynamics/src)
 target_link_libraries(tt_dynamics_sundials_ops_test PRIVATE tt::dynamics SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared GTest::gtest_main)

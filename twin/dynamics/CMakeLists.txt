@@ -6,7 +6,7 @@ add_library(tt_dynamics
   src/model.cpp
   src/dynamics.cpp
   src/simulator.cpp
-  src/eigen_dense_solver.cpp
+  src/fixed_dense_solver.cpp
   src/compiled_sundials_ops.cpp)
 add_library(tt::dynamics ALIAS tt_dynamics)
 target_include_directories(tt_dynamics PUBLIC

@@ -15,6 +15,22 @@ namespace {
 sunindextype size(N_Vector v) { return NV_LENGTH_S(v); }
 double* at(N_Vector v) { return NV_DATA_S(v); }
 
+// body(i) for i in [0, n); the twin's two state sizes get loops of a compile-time length, which the compiler
+// unrolls and vectorises (the predictor alone makes up to 15 linear sums per step).
+template <class Body>
+inline void for_each_index(sunindextype n, Body&& body) {
+  switch (n) {
+    case 13:
+      for (sunindextype i = 0; i < 13; ++i) body(i);
+      break;
+    case 22:
+      for (sunindextype i = 0; i < 22; ++i) body(i);
+      break;
+    default:
+      for (sunindextype i = 0; i < n; ++i) body(i);
+  }
+}
+
 void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
@@ -23,11 +39,11 @@ void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   // SUNDIALS factors out a common scale (VScaleSum, VScaleDiff); its other special cases (a or b = +-1, axpy)
   // round exactly as the general formula does.
   if (a == b) {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+    for_each_index(n, [&](sunindextype i) { zd[i] = a * (xd[i] + yd[i]); });
   } else if (a == -b) {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+    for_each_index(n, [&](sunindextype i) { zd[i] = a * (xd[i] - yd[i]); });
   } else {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+    for_each_index(n, [&](sunindextype i) { zd[i] = a * xd[i] + b * yd[i]; });
   }
 }
 
@@ -38,7 +54,7 @@ void prod(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = at(x);
   const double* yd = at(y);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
+  for_each_index(n, [&](sunindextype i) { zd[i] = xd[i] * yd[i]; });
 }
 
 void div(N_Vector x, N_Vector y, N_Vector z) {
@@ -46,35 +62,35 @@ void div(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = at(x);
   const double* yd = at(y);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
+  for_each_index(n, [&](sunindextype i) { zd[i] = xd[i] / yd[i]; });
 }
 
 void scale(double c, N_Vector x, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+  for_each_index(n, [&](sunindextype i) { zd[i] = c * xd[i]; });
 }
 
 void absolute(N_Vector x, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
+  for_each_index(n, [&](sunindextype i) { zd[i] = std::abs(xd[i]); });
 }
 
 void inverse(N_Vector x, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
+  for_each_index(n, [&](sunindextype i) { zd[i] = 1.0 / xd[i]; });
 }
 
 void add_constant(N_Vector x, double b, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
+  for_each_index(n, [&](sunindextype i) { zd[i] = xd[i] + b; });
 }
 
 double dot(N_Vector x, N_Vector y) {
@@ -100,10 +116,10 @@ double weighted_square_sum(N_Vector x, N_Vector w) {
   const double* xd = at(x);
   const double* wd = at(w);
   double sum = 0.0;
-  for (sunindextype i = 0; i < n; ++i) {
+  for_each_index(n, [&](sunindextype i) {
     const double p = xd[i] * wd[i];
     sum += p * p;
-  }
+  });
   return sum;
 }
 
@@ -153,7 +169,7 @@ void compare(double c, N_Vector x, N_Vector z) {
   const sunindextype n = size(x);
   const double* xd = at(x);
   double* zd = at(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]) >= c ? 1.0 : 0.0;
+  for_each_index(n, [&](sunindextype i) { zd[i] = std::abs(xd[i]) >= c ? 1.0 : 0.0; });
 }
 
 sunbooleantype inverse_test(N_Vector x, N_Vector z) {

@@ -15,7 +15,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "compiled_sundials_ops.hpp"
-#include "eigen_dense_solver.hpp"
+#include "fixed_dense_solver.hpp"
 #include "tt/core/kinematics.hpp"
 
 namespace tt::dynamics {
@@ -204,7 +204,7 @@ struct Simulator::Impl {
     y = N_VNew_Serial(n, context);
     abstol = N_VNew_Serial(n, context);
     jacobian = SUNDenseMatrix(n, n, context);
-    solver = detail::make_eigen_dense_solver(n, context);
+    solver = detail::make_fixed_dense_solver(n, context);
     if (solver == nullptr) solver = SUNLinSol_Dense(y, jacobian, context);
     cvode = CVodeCreate(CV_BDF, context);
     if (y == nullptr || abstol == nullptr || jacobian == nullptr || solver == nullptr || cvode == nullptr) {

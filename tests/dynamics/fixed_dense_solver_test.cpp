@@ -1,0 +1,54 @@
+// The fixed-size LU of CVODE's Newton systems (twin/dynamics/src/fixed_dense_solver.cpp) against Eigen's
+// full-pivoting LU as a second implementation, on matrices shaped like the twin's I - gamma J.
+
+#include <cmath>
+#include <random>
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include "fixed_dense_solver.hpp"
+
+namespace tt::dynamics::detail {
+namespace {
+
+template <int N>
+void expect_solves_like_eigen(unsigned seed, double scale_spread) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // I - gamma J with a J whose rows span many magnitudes (pressures ~1e12 1/s next to positions ~1), plus a
+  // permutation so that pivoting is needed (a small diagonal).
+  Matrix j;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c) j(r, c) = u(rng) * std::pow(10.0, scale_spread * (r % 4 - 1.5));
+  Matrix a = Matrix::Identity() - 1e-3 * j;
+  a.row(0).swap(a.row(N / 2));
+  Vector b;
+  for (int r = 0; r < N; ++r) b[r] = u(rng);
+  FixedLu<N> lu;
+  ASSERT_EQ(lu.factor(a.data()), 0);
+  Vector x = b;
+  lu.solve(x.data());
+  const Vector reference = a.fullPivLu().solve(b);
+  const double condition = a.norm() * a.inverse().norm();
+  EXPECT_LT((x - reference).norm(), 1e-14 * condition * reference.norm());
+  EXPECT_LT((a * x - b).norm(), 1e-13 * a.norm() * x.norm());
+}
+
+TEST(FixedDenseSolver, SolvesTheHydraulicSizeLikeEigen) {
+  for (unsigned seed = 1; seed <= 20; ++seed) expect_solves_like_eigen<22>(seed, 1.0);
+}
+
+TEST(FixedDenseSolver, SolvesTheRigidBodySizeLikeEigen) {
+  for (unsigned seed = 1; seed <= 20; ++seed) expect_solves_like_eigen<13>(seed, 0.5);
+}
+
+TEST(FixedDenseSolver, ReportsTheColumnOfAnExactlySingularMatrix) {
+  Eigen::Matrix<double, 13, 13> a = Eigen::Matrix<double, 13, 13>::Identity();
+  a.col(4).setZero();  // no pivot in column 4 (0-based): SUNDIALS' convention returns k + 1
+  FixedLu<13> lu;
+  EXPECT_EQ(lu.factor(a.data()), 5);
+}
+
+}  // namespace
+}  // namespace tt::dynamics::detail

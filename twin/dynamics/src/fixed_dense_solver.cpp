@@ -1,0 +1,171 @@
+#include "fixed_dense_solver.hpp"
+
+#include <cmath>
+#include <new>
+#include <utility>
+#include <nvector/nvector_serial.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace tt::dynamics::detail {
+
+namespace {
+
+// Step K of the factorisation and of the two substitutions as templates over K, so that every loop has a
+// compile-time trip count (the compiler unrolls and vectorises them; with run-time bounds the 22 x 22 solve
+// cost three times as much). `lu` is column-major N x N.
+
+template <int N, int K>
+int factor_step(double* lu, int* pivot) {
+  if constexpr (K == N) {
+    return 0;
+  } else {
+    double* column_k = lu + K * N;
+    int p = K;
+    double largest = std::abs(column_k[K]);
+    for (int i = K + 1; i < N; ++i) {
+      if (std::abs(column_k[i]) > largest) {
+        largest = std::abs(column_k[i]);
+        p = i;
+      }
+    }
+    pivot[K] = p;
+    if (column_k[p] == 0.0) return K + 1;
+    if (p != K)
+      for (int j = 0; j < N; ++j) std::swap(lu[j * N + p], lu[j * N + K]);
+    const double inverse = 1.0 / column_k[K];
+    for (int i = K + 1; i < N; ++i) column_k[i] *= inverse;
+    for (int j = K + 1; j < N; ++j) {
+      double* column_j = lu + j * N;
+      const double u_kj = column_j[K];
+      if (u_kj != 0.0)
+        for (int i = K + 1; i < N; ++i) column_j[i] -= column_k[i] * u_kj;
+    }
+    return factor_step<N, K + 1>(lu, pivot);
+  }
+}
+
+template <int N, int K>
+void forward_step(const double* lu, double* b) {  // L y = P b, L unit lower
+  if constexpr (K < N - 1) {
+    const double b_k = b[K];
+    for (int i = K + 1; i < N; ++i) b[i] -= lu[K * N + i] * b_k;
+    forward_step<N, K + 1>(lu, b);
+  }
+}
+
+template <int N, int K>
+void backward_step(const double* lu, double* b) {  // U x = y, K from N - 1 down to 0
+  if constexpr (K >= 0) {
+    b[K] /= lu[K * N + K];
+    const double b_k = b[K];
+    for (int i = 0; i < K; ++i) b[i] -= lu[K * N + i] * b_k;
+    backward_step<N, K - 1>(lu, b);
+  }
+}
+
+}  // namespace
+
+template <int N>
+int FixedLu<N>::factor(const double* a) {
+  std::array<double, N * N> work{};  // a local: provably not aliased by `a`
+  for (int k = 0; k < N * N; ++k) work[k] = a[k];
+  const int flag = factor_step<N, 0>(work.data(), pivot.data());
+  lu = work;
+  return flag;
+}
+
+template <int N>
+void FixedLu<N>::solve(double* b) const {
+  std::array<double, N> x{};  // a local: provably not aliased by the factors
+  for (int k = 0; k < N; ++k) x[k] = b[k];
+  for (int k = 0; k < N; ++k)
+    if (pivot[k] != k) std::swap(x[k], x[pivot[k]]);
+  forward_step<N, 0>(lu.data(), x.data());
+  backward_step<N, N - 1>(lu.data(), x.data());
+  for (int k = 0; k < N; ++k) b[k] = x[k];
+}
+
+template struct FixedLu<13>;
+template struct FixedLu<22>;
+
+namespace {
+
+template <int N>
+struct Content {
+  FixedLu<N> factors{};
+  sunindextype last_flag{0};
+};
+
+template <int N>
+Content<N>* content(SUNLinearSolver s) {
+  return static_cast<Content<N>*>(s->content);
+}
+
+SUNLinearSolver_Type get_type(SUNLinearSolver /*s*/) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID get_id(SUNLinearSolver /*s*/) { return SUNLINEARSOLVER_CUSTOM; }
+int initialize(SUNLinearSolver /*s*/) { return SUNLS_SUCCESS; }
+
+template <int N>
+int setup(SUNLinearSolver s, SUNMatrix a) {
+  if (SUNDenseMatrix_Rows(a) != N || SUNDenseMatrix_Columns(a) != N) return SUNLS_ILL_INPUT;
+  Content<N>* c = content<N>(s);
+  // SUNDenseMatrix stores columns contiguously, as FixedLu expects.
+  c->last_flag = c->factors.factor(SUNDenseMatrix_Data(a));
+  // Singular: recoverable, CVODE retries with another step size.
+  return c->last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+}
+
+template <int N>
+int solve(SUNLinearSolver s, SUNMatrix /*a*/, N_Vector x, N_Vector b, double /*tol*/) {
+  double* xd = N_VGetArrayPointer(x);
+  const double* bd = N_VGetArrayPointer(b);
+  if (xd != bd)
+    for (int i = 0; i < N; ++i) xd[i] = bd[i];
+  content<N>(s)->factors.solve(xd);
+  return SUNLS_SUCCESS;
+}
+
+template <int N>
+sunindextype last_flag(SUNLinearSolver s) {
+  return content<N>(s)->last_flag;
+}
+
+template <int N>
+int free_solver(SUNLinearSolver s) {
+  if (s == nullptr) return SUNLS_SUCCESS;
+  delete content<N>(s);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
+  return SUNLS_SUCCESS;
+}
+
+template <int N>
+SUNLinearSolver make(SUNContext context) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(context);
+  if (s == nullptr) return nullptr;
+  s->content = new (std::nothrow) Content<N>();
+  if (s->content == nullptr) {
+    SUNLinSolFreeEmpty(s);
+    return nullptr;
+  }
+  s->ops->gettype = get_type;
+  s->ops->getid = get_id;
+  s->ops->initialize = initialize;
+  s->ops->setup = setup<N>;
+  s->ops->solve = solve<N>;
+  s->ops->lastflag = last_flag<N>;
+  s->ops->free = free_solver<N>;
+  return s;
+}
+
+}  // namespace
+
+SUNLinearSolver make_fixed_dense_solver(int n, SUNContext context) {
+  switch (n) {
+    case 13: return make<13>(context);
+    case 22: return make<22>(context);
+    default: return nullptr;
+  }
+}
+
+}  // namespace tt::dynamics::detail

@@ -1,0 +1,33 @@
+#pragma once
+// A direct dense linear solver for CVODE's Newton systems (I - gamma J) x = b: LU with partial pivoting of the
+// fixed sizes of our state vectors (13 and 22), with the sizes known at compile time so the loops unroll and
+// vectorise. SUNDIALS' own dense solver (built at -O0 on Debian 12) and Eigen's PartialPivLU (which runs its
+// dynamic-size blocked kernels even for a fixed-size matrix) cost three to four times as much at these sizes
+// (callgrind, twin/dynamics/README.md "Integration"). Private to tt_dynamics.
+
+#include <array>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+
+namespace tt::dynamics::detail {
+
+/// LU factors of an N x N column-major matrix, P A = L U, the algorithm of SUNDIALS' denseGETRF/denseGETRS
+/// (right-looking, row interchanges over all columns, unit lower L stored below the diagonal).
+template <int N>
+struct FixedLu {
+  std::array<double, N * N> lu{};  ///< column-major, L below the diagonal, U on and above
+  std::array<int, N> pivot{};      ///< row interchanged with row k at step k
+
+  /// Factors `a` (column-major). Returns 0, or k + 1 when the pivot of column k is exactly zero (singular).
+  int factor(const double* a);
+  /// Solves A x = b in place (b becomes x) with the factors of the last successful factor().
+  void solve(double* b) const;
+};
+
+extern template struct FixedLu<13>;
+extern template struct FixedLu<22>;
+
+/// A solver for n x n SUNDenseMatrix systems, or nullptr when n is not one of the supported sizes.
+[[nodiscard]] SUNLinearSolver make_fixed_dense_solver(int n, SUNContext context);
+
+}  // namespace tt::dynamics::detail
