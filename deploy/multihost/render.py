@@ -7,7 +7,8 @@ For every host H of HOSTS.json (or only --host NAME) it writes OUTDIR/H/:
   profile.xml      the multihost profile (hosts.json's profile_file) with H's addresses in the UDP whitelist and
                    in the clients' metatraffic locator, and the discovery servers' addresses, ports and GUID
                    prefixes in every server list
-  deployment.json  the processes of H in tt-launch's format (paths relative to the file)
+  deployment.json  the processes of H in tt-launch's format (paths relative to the file); with a `rig` section
+                   on the rig's host only; none for a host without processes (a discovery-server host)
   dds.env          KEY=VALUE lines: the environment tt-launch gives its children, for tools run by hand
                    (`set -a; . dds.env; set +a`) and for systemd's tt-process@.service EnvironmentFile
   mechanism.json   a copy of the rig file, so the folder can be copied to H as it is
@@ -97,6 +98,13 @@ def load(path):
         port = s.get("port", 11811)
         if not isinstance(port, int) or not 1 <= port <= 65535:
             raise HostsError(f"{w}port: must be in 1..65535")
+        # Fast DDS binds a server's UDP port on every whitelisted address of its host, whatever address the
+        # locator names: a second server on the same host and port fails to start ("wasn't able to allocate
+        # the specified listening port"), even on another address of that host.
+        for j in range(i):
+            if servers[j]["host"] == host and servers[j].get("port", 11811) == port:
+                raise HostsError(f"{w}port: {port} is also discovery_servers[{j}]'s on host \"{host}\"; two "
+                                 "servers on one host need different ports")
     rig_hosts = [h["name"] for h in hosts for p in h.get("processes", []) if p.get("rig")]
     if len(set(rig_hosts)) != 1:
         raise HostsError("hosts: exactly one host must carry the rig's processes (\"rig\": true)")
@@ -195,7 +203,11 @@ def render_host(spec, base, host, out):
     if rig:
         deployment["rig"] = {"backend": spec.get("rig_backend", "twin"), "processes": rig}
     deployment["processes"] = [process(p) for p in procs if not p.get("rig")]
-    (out / "deployment.json").write_text(json.dumps(deployment, indent=2) + "\n")
+    # A host that only carries discovery servers has nothing for tt-launch (which refuses an empty deployment).
+    if procs:
+        (out / "deployment.json").write_text(json.dumps(deployment, indent=2) + "\n")
+    elif (out / "deployment.json").exists():
+        (out / "deployment.json").unlink()
     env = {
         "FASTRTPS_DEFAULT_PROFILES_FILE": str((out / "profile.xml").resolve()),
         "TT_DDS_PROFILE_FILE": str((out / "profile.xml").resolve()),

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tt-launch against plain shell processes (no DDS): output prefixing, a child that dies stops the rest and
 # is named with its status, a successful task ends the deployment with 0, Ctrl-C stops everyone cleanly,
-# and a malformed file is refused with the field named.
+# a host without the rig runs its processes, and a malformed or empty file is refused with the field named.
 set -u
 launch="$1"
 work="$(mktemp -d)"
@@ -51,6 +51,23 @@ check "children saw the stop" 'grep -q "^\[trap\] bye$" "$work/int.out"'
 deployment "$work/missing.json" '{"name": "ghost", "executable": "/nonexistent/tt-ghost"}'
 out="$(timeout 20 "$launch" "$work/missing.json" 2>&1)"; rc=$?
 check "a missing executable fails the launch" '[ $rc -ne 0 ] && grep -q "ghost" <<<"$out"'
+
+# A host without the rig (a control or operator host of a multi-host installation): its processes run,
+# with the deployment's settings but no rig backend, not even one inherited from the caller.
+cat > "$work/norig.json" <<'JSON'
+{"name": "ctl", "profile_file": "p.xml", "profile": "tt_multihost", "domain_id": 5,
+ "processes": [{"name": "job", "executable": "sh", "task": true,
+                "args": ["-c", "echo domain=$TT_DOMAIN_ID profile=$TT_DDS_PROFILE backend=${TT_RIG_BACKEND-unset}"]}]}
+JSON
+out="$(TT_RIG_BACKEND=twin timeout 20 "$launch" "$work/norig.json" 2>&1)"; rc=$?
+check "a deployment without a rig runs its processes" '[ $rc -eq 0 ]'
+check "... with the deployment's settings and no rig backend" 'grep -q "^\[job\] domain=5 profile=tt_multihost backend=unset$" <<<"$out"'
+check "... and says there is no rig on this host" 'grep -q "no rig on this host" <<<"$out"'
+
+# A file with neither a rig nor processes would start nothing: refused.
+echo '{"profile_file": "p.xml", "profile": "local", "domain_id": 1, "processes": []}' > "$work/empty.json"
+out="$("$launch" "$work/empty.json" 2>&1)"; rc=$?
+check "a deployment with nothing to start is refused" '[ $rc -eq 2 ] && grep -q "start nothing" <<<"$out"'
 
 # Malformed files name what is wrong.
 echo '{"profile_file": "p.xml", "profile": "local", "domain_id": "x", "rig": {}}' > "$work/bad.json"

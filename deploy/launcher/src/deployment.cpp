@@ -1,4 +1,4 @@
-#include "deployment.hpp"
+#include "tt/launch/deployment.hpp"
 
 #include <fstream>
 #include <stdexcept>
@@ -83,20 +83,27 @@ Deployment load_deployment(const std::filesystem::path& file) {
     if (!std::filesystem::exists(d.mechanism_file)) fail(file, "mechanism", d.mechanism_file.string() + " does not exist");
   }
 
-  if (!j.contains("rig") || !j["rig"].is_object()) fail(file, "rig", "missing or not an object");
-  const json& rig = j["rig"];
-  d.rig_backend = required_string(file, rig, "backend", "rig.");
-  if (d.rig_backend != "twin" && d.rig_backend != "bridge") fail(file, "rig.backend", "must be \"twin\" or \"bridge\"");
-  if (!rig.contains("processes") || !rig["processes"].is_array() || rig["processes"].empty())
-    fail(file, "rig.processes", "missing or empty");
-  for (std::size_t i = 0; i < rig["processes"].size(); ++i)
-    d.processes.push_back(parse_process(file, rig["processes"][i], "rig.processes[" + std::to_string(i) + "]"));
+  // The rig section is optional: in a multi-host installation only the rig computer carries it, and the
+  // control and operator hosts' deployments list their processes only. A file with neither would start
+  // nothing, which is a mistake in the file, not a deployment.
+  if (j.contains("rig")) {
+    const json& rig = j["rig"];
+    if (!rig.is_object()) fail(file, "rig", "must be an object");
+    d.rig_backend = required_string(file, rig, "backend", "rig.");
+    if (d.rig_backend != "twin" && d.rig_backend != "bridge") fail(file, "rig.backend", "must be \"twin\" or \"bridge\"");
+    if (!rig.contains("processes") || !rig["processes"].is_array() || rig["processes"].empty())
+      fail(file, "rig.processes", "missing or empty");
+    for (std::size_t i = 0; i < rig["processes"].size(); ++i)
+      d.processes.push_back(parse_process(file, rig["processes"][i], "rig.processes[" + std::to_string(i) + "]"));
+  }
 
   if (j.contains("processes")) {
     if (!j["processes"].is_array()) fail(file, "processes", "must be an array");
     for (std::size_t i = 0; i < j["processes"].size(); ++i)
       d.processes.push_back(parse_process(file, j["processes"][i], "processes[" + std::to_string(i) + "]"));
   }
+  if (d.processes.empty())
+    fail(file, "rig, processes", "neither is given (or both are empty): the deployment would start nothing");
   for (std::size_t a = 0; a < d.processes.size(); ++a)
     for (std::size_t b = a + 1; b < d.processes.size(); ++b)
       if (d.processes[a].name == d.processes[b].name)

@@ -9,7 +9,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "deployment.hpp"
+#include "tt/launch/deployment.hpp"
 #include "supervisor.hpp"
 
 namespace {
@@ -62,9 +62,9 @@ int main(int argc, char** argv) {
   }
   try {
     const tt::launch::Deployment deployment = tt::launch::load_deployment(file);
-    spdlog::info("deployment '{}': profile {} ({}), domain {}, time base {}, rig backend {}", deployment.name,
+    spdlog::info("deployment '{}': profile {} ({}), domain {}, time base {}, {}", deployment.name,
                  deployment.profile, deployment.profile_file.string(), deployment.domain_id, deployment.time_base,
-                 deployment.rig_backend);
+                 deployment.has_rig() ? "rig backend " + deployment.rig_backend : std::string("no rig on this host"));
     if (dry_run) {
       for (const auto& p : deployment.processes) {
         std::string line = p.name + ": " + p.executable;

@@ -82,7 +82,9 @@ Child start(const ProcessSpec& spec, const Deployment& deployment, const Supervi
     setenv("TT_DDS_PROFILE", deployment.profile.c_str(), 1);
     setenv("TT_DOMAIN_ID", std::to_string(deployment.domain_id).c_str(), 1);
     setenv("TT_TIME_BASE", deployment.time_base.c_str(), 1);
-    setenv("TT_RIG_BACKEND", deployment.rig_backend.c_str(), 1);
+    // A host without the rig makes no claim about the backend, not even one inherited from our environment.
+    if (deployment.has_rig()) setenv("TT_RIG_BACKEND", deployment.rig_backend.c_str(), 1);
+    else unsetenv("TT_RIG_BACKEND");
     setenv("TT_PROCESS_NAME", spec.name.c_str(), 1);
     if (!deployment.mechanism_file.empty()) setenv("TT_MECHANISM_FILE", deployment.mechanism_file.c_str(), 1);
     for (const auto& [key, value] : spec.env) setenv(key.c_str(), value.c_str(), 1);

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "deployment.hpp"
+#include "tt/launch/deployment.hpp"
 
 namespace tt::launch {
 

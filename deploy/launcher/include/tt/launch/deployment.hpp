@@ -23,12 +23,17 @@ struct Deployment {
   std::string profile;                 ///< participant profile name in it
   int domain_id{0};
   std::string time_base{"wall"};       ///< "wall" or "sim"
-  std::string rig_backend;             ///< "twin" or "bridge"
+  std::string rig_backend;             ///< "twin" or "bridge"; empty on a host without the rig
   std::filesystem::path mechanism_file;
-  std::vector<ProcessSpec> processes;  ///< the rig's processes first, then the others
+  std::vector<ProcessSpec> processes;  ///< the rig's processes first, then the others; never empty
+
+  /// False for a host of a multi-host installation that runs no rig process (control, operator station).
+  [[nodiscard]] bool has_rig() const { return !rig_backend.empty(); }
 };
 
-/// Parses and validates a deployment file; throws std::invalid_argument naming the file and field.
+/// Parses and validates a deployment file; throws std::invalid_argument naming the file and field. The `rig`
+/// section is optional (a host without the rig); a file with neither `rig` nor a non-empty `processes` is
+/// refused.
 [[nodiscard]] Deployment load_deployment(const std::filesystem::path& file);
 
 }  // namespace tt::launch
