@@ -1,6 +1,7 @@
 // The hydraulic actuator model: holding, settling at the core's statics, valve and chamber physics.
 
 #include <cmath>
+#include <numbers>
 #include <gtest/gtest.h>
 #include "tt/core/kinematics.hpp"
 #include "tt/core/statics.hpp"
@@ -86,6 +87,54 @@ TEST(Hydraulic, TracksEq31WithinAFewMillimetresOfTheServoModel) {
   // Pressures stay between tank and supply away from the stroke ends.
   EXPECT_GE(sim.state().pressure_a.minCoeff(), 0.0);
   EXPECT_LE(sim.state().pressure_a.maxCoeff(), model.actuator.hydraulic.supply_pressure);
+}
+
+// The step response of the position loop against its linearisation: with the oil column rigid (three
+// orders of magnitude stiffer than anything else) the actuator rate is v_0 x_v and the spool follows
+// tau x_v' = K_p e - x_v, so a step is the response of tau s^2 + s + K_p v_0 = 0: w_n^2 = K_p v_0 / tau,
+// zeta = 1 / (2 sqrt(tau K_p v_0)) (0.645 with the defaults: 7.0 % overshoot).
+TEST(Hydraulic, StepResponseFollowsTheLinearisedPositionLoop) {
+  Model model = hydraulic_model();
+  model.integrator.relative_tolerance = 1e-9;
+  model.integrator.absolute_tolerance_position = 1e-12;
+  model.integrator.absolute_tolerance_velocity = 1e-10;
+  const HydraulicParams& h = model.actuator.hydraulic;
+  Vec3 force;
+  const State start = equilibrium_state(model, Vec3(0.0, 0.0, 0.4), &force);
+  const Vec3 l0 = holding_command(model, start, force);
+  const double step = 0.01;
+  Simulator sim(model, start, CommandSchedule({0.0, 0.0}, {l0, l0 + Vec3(step, 0.0, 0.0)}));
+  const double dt = 1e-4;
+  double t10 = -1.0, t90 = -1.0, peak = 0.0, settled = 0.0;
+  for (int n = 1; n <= 3000; ++n) {
+    ASSERT_TRUE(sim.advance_to(n * dt).ok());
+    const double rise = sim.sample().length[0] - l0[0];
+    if (t10 < 0.0 && rise >= 0.1 * step) t10 = n * dt;
+    if (t90 < 0.0 && rise >= 0.9 * step) t90 = n * dt;
+    peak = std::max(peak, rise);
+    if (std::abs(rise - step) > 0.02 * step) settled = n * dt;
+  }
+  // The second-order response y(t) = 1 - exp(-zeta w t) (cos w_d t + zeta / sqrt(1 - zeta^2) sin w_d t).
+  const double w = std::sqrt(h.position_gain * h.no_load_speed / h.spool_time_constant);
+  const double zeta = 1.0 / (2.0 * std::sqrt(h.spool_time_constant * h.position_gain * h.no_load_speed));
+  const double w_d = w * std::sqrt(1.0 - zeta * zeta);
+  auto y = [&](double t) {
+    return 1.0 - std::exp(-zeta * w * t) * (std::cos(w_d * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(w_d * t));
+  };
+  auto first_time_at = [&](double level) {
+    double lo = 0.0, hi = std::numbers::pi / w_d;  // y rises monotonically up to its first peak
+    for (int k = 0; k < 100; ++k) (y(0.5 * (lo + hi)) < level ? lo : hi) = 0.5 * (lo + hi);
+    return lo;
+  };
+  const double rise_linear = first_time_at(0.9) - first_time_at(0.1);
+  const double overshoot_linear = std::exp(-zeta * std::numbers::pi / std::sqrt(1.0 - zeta * zeta));
+  // The loaded valve (pressure drops of 20-30 bar instead of none) and the oil column move the figures a
+  // little: measured 12.9 ms and 6.4 % against 12.6 ms and 7.0 %.
+  EXPECT_NEAR(t90 - t10, rise_linear, 0.1 * rise_linear);
+  EXPECT_NEAR((peak - step) / step, overshoot_linear, 0.02);
+  EXPECT_LT(settled, 0.06);
+  // And it holds the step within the servo error (the smoothed Coulomb friction creeps the last micrometre).
+  EXPECT_LT(std::abs(sim.sample().length[0] - l0[0] - step), 1e-5);
 }
 
 TEST(Hydraulic, EndStopHoldsTheStroke) {
