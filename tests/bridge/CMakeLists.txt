@@ -16,7 +16,8 @@ target_compile_definitions(tt_bridge_process_test PRIVATE
   "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 add_dependencies(tt_bridge_process_test tt-rig-emulator tt-bridge)
 tt_warnings(tt_bridge_process_test)
-add_test(NAME bridge_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 100 101 102 103 104 105 106 107 108 109)
+add_test(NAME bridge_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 100 101 102 103 104 105 106 107 108 109
+         140 141 142 143 144 145 146 147 148 149)
 set_tests_properties(bridge_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_bridge_shm)
 gtest_discover_tests(tt_bridge_process_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)
 
@@ -33,12 +34,13 @@ target_compile_definitions(tt_bridge_swap_test PRIVATE
   "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 add_dependencies(tt_bridge_swap_test tt-rig-emulator tt-bridge tt-twin tt-ik tt-planner ttctl)
 tt_warnings(tt_bridge_swap_test)
-# The file comparison is a unit test. The goal tests both use bridge.json's Modbus port 15021, hence the lock;
+# The file comparison is a unit test. The goal tests all use bridge.json's Modbus port 15021, hence the lock;
 # they are listed one by one (not discovered) so that they carry two labels.
 add_test(NAME Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection
          COMMAND tt_bridge_swap_test --gtest_filter=Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection)
 set_tests_properties(Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection PROPERTIES LABELS unit)
-foreach(swap_test Eq31CentroidOfTheBridgeAgreesWithTheTwins EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset)
+foreach(swap_test Eq31CentroidOfTheBridgeAgreesWithTheTwins EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset
+                  SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal)
   add_test(NAME Swap.${swap_test} COMMAND tt_bridge_swap_test --gtest_filter=Swap.${swap_test})
   set_tests_properties(Swap.${swap_test} PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120
                        RESOURCE_LOCK tt_bridge_port_15021)

@@ -2,6 +2,11 @@
 // controller. The controller side is a synthetic status consistent with the unloaded statics (f = k l).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
+
 #include "bridge_core.hpp"
 
 namespace mm = tt::modbus_map;
@@ -256,4 +261,142 @@ TEST(BridgeCore, EveryCauseIsNamedOnceUntilTheReset) {
   out = run(core, t, hb, 4 * kMs);
   EXPECT_EQ(out.state->fault_flags(), 0U);
   EXPECT_EQ(out.state->fault_text(), "");
+}
+
+namespace {
+
+/// A status of axes moving together at `velocity` through lengths `length`, whose chambers deliver the
+/// platform force `f_platform` plus the described cylinder friction at that velocity (what a healthy
+/// cylinder's pressures show while it moves).
+mm::Result<mm::ControllerStatus> status_moving(std::uint16_t heartbeat, const tt::Vec3& length, double velocity,
+                                               const tt::Vec3& f_platform) {
+  const tt::dynamics::HydraulicParams h;
+  const double friction = h.viscous_friction * velocity + h.coulomb_friction * std::tanh(velocity / h.coulomb_speed);
+  mm::ControllerStatus s;
+  s.heartbeat = heartbeat;
+  for (int i = 0; i < 3; ++i) {
+    auto& a = s.axis[static_cast<std::size_t>(i)];
+    a.length = std::round(length[i] * 1e6) * 1e-6 + (heartbeat % 2) * 1e-6;  // a live transducer's last count
+    a.velocity = velocity;
+    a.pressure_b = 2.5e6;
+    a.pressure_a = (f_platform[i] + friction + a.pressure_b * h.area_b()) / h.area_a();
+  }
+  return {s, {}};
+}
+
+/// Enabled, then a moving stream: every 2 ms a command l0 + rate t with feed-forward k l, and a status that
+/// follows it exactly with chamber forces k l + friction + `extra_force(t)`. Returns the first faulted output
+/// (or the last one) and the time of that cycle since the stream started [s].
+std::pair<tt::bridge::CycleOutput, double> follow_stream(BridgeCore& core, double rate, double duration,
+                                                         const std::function<tt::Vec3(double)>& extra_force,
+                                                         const std::function<double(double)>& lag = {}) {
+  const tt::Mechanism mech = tt::paper_mechanism();
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  EXPECT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+  const tt::Vec3 l0 = tt::inverse_kinematics(mech, tt::Vec3(0, 0, 0.5)).length;
+  tt::bridge::CycleOutput out;
+  double elapsed = 0.0;
+  for (int k = 0; elapsed < duration; ++k, t += 2 * kMs) {
+    elapsed = 2e-3 * k;
+    const tt::Vec3 l = l0 + tt::Vec3::Constant(rate * elapsed);
+    tt::ActuatorCommand c;
+    c.header().seq(static_cast<std::uint64_t>(k + 1));
+    c.length_commanded({l[0], l[1], l[2]});
+    c.length_rate_commanded({rate, rate, rate});
+    c.force_feedforward({mech.k * l[0], mech.k * l[1], mech.k * l[2]});
+    core.on_command(c, t);
+    const tt::Vec3 l_measured = lag ? l0 + tt::Vec3::Constant(lag(elapsed)) : l;
+    out = core.cycle(t, t, status_moving(++hb, l_measured, lag ? 0.0 : rate, mech.k * l_measured + extra_force(elapsed)));
+    if (out.state->mode() == tt::RIG_MODE_FAULT) break;
+  }
+  return {out, elapsed};
+}
+
+}  // namespace
+
+TEST(BridgeCore, FrictionThePressuresCarryWhileMovingIsNoForceMismatch) {
+  // At 0.5 m/s the chambers carry 20 N s/m * 0.5 m/s + 10 N = 20 N of friction beyond the feed-forward: more
+  // than the 15 N bound, so this passes only if the described friction is taken off.
+  BridgeCore core(BridgeConfig{});
+  const auto [out, t] = follow_stream(core, 0.5, 0.4, [](double) { return tt::Vec3::Zero(); });
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED) << out.state->fault_text();
+}
+
+TEST(BridgeCore, ForcesThatDisagreeWithTheFeedForwardWhileMovingFault) {
+  BridgeCore core(BridgeConfig{});
+  // Spring 0 breaks at 0.3 s: actuator 1's force drops by 20 N, 5 N inside the bound on the others.
+  const auto [out, t] = follow_stream(core, 0.05, 1.0, [](double s) {
+    return s < 0.3 ? tt::Vec3::Zero() : tt::Vec3(-5.0, -20.0, 5.0);
+  });
+  ASSERT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT);
+  EXPECT_NE(out.state->fault_text().find("feed-forward while moving by 20.0 N"), std::string::npos)
+      << out.state->fault_text();
+  EXPECT_GE(t, 0.3 + 0.1);  // force_mismatch_time
+  EXPECT_LE(t, 0.3 + 0.1 + 0.004);
+}
+
+TEST(BridgeCore, ForceMismatchBelowTheBoundWhileMovingIsTolerated) {
+  BridgeCore core(BridgeConfig{});
+  const auto [out, t] = follow_stream(core, 0.05, 0.6, [](double) { return tt::Vec3(14.0, -14.0, 0.0); });
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED) << out.state->fault_text();
+  const auto st = core.take_statistics();
+  EXPECT_NEAR(st.force_mismatch_moving_max, 14.0, 0.05);
+}
+
+TEST(BridgeCore, AnAxisThatStopsFollowingItsTargetFaults) {
+  BridgeCore core(BridgeConfig{});
+  // The axes follow for 0.2 s, then stop (a stuck valve): the target runs away at 0.1 m/s, so the error passes
+  // 30 mm at 0.5 s and the fault is due 0.1 s later.
+  const auto [out, t] = follow_stream(
+      core, 0.1, 2.0, [](double) { return tt::Vec3::Zero(); }, [](double s) { return 0.1 * std::min(s, 0.2); });
+  ASSERT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_CONTROLLER) << out.state->fault_text();
+  EXPECT_NE(out.state->fault_text().find("axis 0 does not follow"), std::string::npos) << out.state->fault_text();
+  EXPECT_GE(t, 0.5 + 0.1);
+  EXPECT_LE(t, 0.5 + 0.1 + 0.006);
+  ASSERT_TRUE(out.write);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(control_of(*out.write, i), 0) << "the fault's own cycle writes no command";
+}
+
+TEST(BridgeCore, RepliesSlowerThanTheRoundTripBoundForItsTimeFault) {
+  BridgeConfig config;  // 10 ms for 0.2 s
+  BridgeCore core(config);
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  // Under the bound, or over it now and then (a starved cycle): no fault.
+  tt::bridge::CycleOutput out;
+  for (int k = 0; k < 500; ++k, t += 2 * kMs) out = core.cycle(t, t, status_at_rest(++hb, k % 2), k % 5 == 0 ? 0.05 : 0.009);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_DISABLED) << out.state->fault_text();
+  // Every read 15 ms (one each 30 ms, as a 15 ms reply and a 15 ms write take): fault after 0.2 s.
+  double faulted_after = -1.0;
+  for (int k = 0; k < 20 && faulted_after < 0; ++k, t += 30 * kMs) {
+    out = core.cycle(t, t, status_at_rest(++hb, k % 2), 0.015);
+    if (out.state->mode() == tt::RIG_MODE_FAULT) faulted_after = 0.03 * k;
+  }
+  EXPECT_EQ(out.state->fault_flags(), tt::RIG_FAULT_COMMUNICATION);
+  EXPECT_NE(out.state->fault_text().find("replies late: Modbus round trip 15.0 ms, over 10.0 ms"), std::string::npos)
+      << out.state->fault_text();
+  EXPECT_GE(faulted_after, 0.2);
+  EXPECT_LE(faulted_after, 0.2 + 0.03);
+}
+
+TEST(BridgeCore, ALateCommandIsExtrapolatedFromTheInstantItIsFor) {
+  // Length 0.85 m at 0.1 m/s, arriving 10 ms after its stamp: the target written at arrival is where the
+  // command stands now, 0.851 m (the twin's l + rate (now - stamp)); without a comparable stamp, 0.85 m.
+  for (const auto& [late_ns, expected] : std::vector<std::pair<std::int64_t, double>>{
+           {10 * kMs, 0.851}, {0, 0.85}, {-5 * kMs, 0.85}, {2000 * kMs, 0.85}}) {
+    BridgeCore core(BridgeConfig{});
+    std::int64_t t = 0;
+    std::uint16_t hb = 0;
+    run(core, t, hb, 10 * kMs);
+    ASSERT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+    ASSERT_TRUE(core.on_command(command(7, 0.85, 0.1), t, late_ns));
+    const auto out = core.cycle(t, t, status_at_rest(++hb, 1));
+    ASSERT_TRUE(out.write);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(target_of(*out.write, i), expected, 1.5e-6) << "late " << late_ns << " ns";
+  }
 }

@@ -1,5 +1,6 @@
 // The emulated servo controller (tt-rig-emulator's core) driven through register images, against the hydraulic
 // twin model's own answers: holding, following, refusing, and the injected faults.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -169,4 +170,34 @@ TEST(RigEmulatorFaults, SpecsParseAndBadOnesAreRefusedWithTheirText) {
       EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(RigEmulator, ATargetIsInterpolatedFromWhenTheHostWroteItNotFromWhenACycleSawIt) {
+  // A cycle running 30 ms late catches up in quick 1 ms steps with a target the host wrote at 0.100 s (rate
+  // 0.1 m/s): at every step the axis is commanded to where that target stands at the step's own time,
+  // l + rate (t_step - 0.100), never 30 ms of motion (3 mm) ahead of it.
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.05, tt::Vec3::Constant(0.8), 0));
+  (void)run(c, t, 0.02, start, mm::kControlEnable);  // enabled, holding
+  ASSERT_TRUE(c.enabled(0));
+  mm::HostCommand cmd;
+  cmd.host_heartbeat = 1234;
+  for (int i = 0; i < 3; ++i) {
+    cmd.axis[static_cast<std::size_t>(i)].length_target = start[i];
+    cmd.axis[static_cast<std::size_t>(i)].rate_target = 0.1;
+    cmd.axis[static_cast<std::size_t>(i)].control = mm::kControlEnable;
+  }
+  const mm::HoldingImage image = *mm::encode_command(cmd, mm::AxisRange{}).value;
+  const double written_t = 0.100;
+  double worst = 0.0;
+  for (; t < 0.130 - 1e-12;) {  // steps standing for 0.071..0.130 s: some before the write, most after
+    t += 1e-3;
+    (void)c.step(t, image, written_t);
+    // The command the model holds now (a first-order ramp from where the step began).
+    const tt::dynamics::CommandSample applied = c.simulator().command();
+    const double expected_now = start[0] + 0.1 * (c.simulator().state().t - written_t);
+    worst = std::max(worst, std::abs(applied.length[0] - expected_now));
+  }
+  EXPECT_LT(worst, 1e-9);
 }

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <algorithm>
 #include <csignal>
+#include <vector>
+
+#include "tt/dds/clock.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -192,4 +196,166 @@ TEST(BridgeProcess, RefusedDroppedAndSlowConnectionsFaultAndAreRetried) {
   const auto slow = peer.wait_for([](const tt::RigState& x) { return has_fault(x, tt::RIG_FAULT_COMMUNICATION); }, 6s);
   ASSERT_TRUE(slow) << bridge->output();
   EXPECT_GT(since(t0), 5.0);
+}
+
+// ---- End to end through both processes: stuck valve, late replies, a spring breaking while moving (domains
+// 140..143, Modbus ports 15040..15043). ----
+
+namespace {
+
+/// Median of `x` (copied).
+double median(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+  return x[x.size() / 2];
+}
+
+/// Enables the rig and streams a move of all three axes at `rate` from the measured lengths (the feed-forward
+/// the unloaded statics' k l) on a thread until `stop` or `duration`; returns the steady time the stream
+/// started.
+struct Mover {
+  std::atomic<bool> stop{false};
+  std::chrono::steady_clock::time_point started{};
+  std::thread thread{};
+  Mover(RigPeer& peer, double rate, std::chrono::milliseconds duration) {
+    const auto enabled = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_ENABLED; }, 5s);
+    if (!enabled) throw std::runtime_error("the rig did not enable");
+    started = std::chrono::steady_clock::now();
+    const std::array<double, 3> l0 = enabled->length_measured();
+    thread = std::thread([this, &peer, l0, rate, duration] { peer.stream(l0, rate, duration, 100.0, &stop); });
+  }
+  ~Mover() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+  Mover(const Mover&) = delete;
+  Mover& operator=(const Mover&) = delete;
+};
+
+}  // namespace
+
+TEST(BridgeProcess, StuckValveTripsTheControllersFollowingErrorAndTheFaultCodeReachesRigState) {
+  // The controller's own check (20 mm for 50 ms, the default) sees the stuck axis first; the bridge reports
+  // the axis's fault code. At 50 mm/s the target leaves a stuck axis 20 mm behind 0.4 s after it sticks.
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr double kStickAt = 4.0;
+  auto emulator = tt::test::start_emulator("stick-emulator", 15040, {"--fault", "stick:0@4"});
+  auto bridge = tt::test::start_bridge("stick-bridge", 140, 15040);
+  RigPeer peer(140);
+  ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
+  peer.request(tt::RIG_REQUEST_ENABLE);
+  Mover mover(peer, 0.05, 5500ms);
+  const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 8s);
+  ASSERT_TRUE(fault) << bridge->output() << emulator->output();
+  const double moving_since = std::max(kStickAt, std::chrono::duration<double>(mover.started - t0).count());
+  const double detected = since(t0) - moving_since;
+  spdlog::info("stuck valve (moving at 50 mm/s) reported {:.3f} s after it stuck: {}", detected, fault->fault_text());
+  EXPECT_NE(fault->fault_flags() & tt::RIG_FAULT_CONTROLLER, 0U);
+  EXPECT_NE(fault->fault_text().find("servo controller axis 0: following error"), std::string::npos)
+      << fault->fault_text();
+  EXPECT_GT(detected, 0.4 + 0.05 - 0.05);  // 20 mm at 50 mm/s, for 50 ms (less the emulator's start-up)
+  EXPECT_LT(detected, 0.4 + 0.05 + 0.5);
+  EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 1: disabled", 2s))
+      << "the bridge disables the other axes: " << emulator->output();
+}
+
+TEST(BridgeProcess, StuckValveFaultsOnTheBridgesOwnFollowingErrorWhenTheControllersIsLoose) {
+  // A controller whose own check is loose (0.5 m here): the bridge's check (30 mm for 0.1 s) catches the
+  // stuck axis 0.6 s + 0.1 s after it sticks at 50 mm/s, and the controller never reports a fault.
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr double kStickAt = 4.0;
+  auto emulator = tt::test::start_emulator("stick-loose-emulator", 15041,
+                                           {"--fault", "stick:0@4", "--following-error", "0.5"});
+  auto bridge = tt::test::start_bridge("stick-loose-bridge", 141, 15041);
+  RigPeer peer(141);
+  ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
+  peer.request(tt::RIG_REQUEST_ENABLE);
+  Mover mover(peer, 0.05, 6000ms);
+  const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 8s);
+  ASSERT_TRUE(fault) << bridge->output() << emulator->output();
+  const double moving_since = std::max(kStickAt, std::chrono::duration<double>(mover.started - t0).count());
+  const double detected = since(t0) - moving_since;
+  spdlog::info("stuck valve, loose controller check: the bridge reported {:.3f} s after it stuck: {}", detected,
+               fault->fault_text());
+  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_CONTROLLER) << fault->fault_text();
+  EXPECT_NE(fault->fault_text().find("axis 0 does not follow"), std::string::npos) << fault->fault_text();
+  EXPECT_GT(detected, 0.6 + 0.1 - 0.05);
+  EXPECT_LT(detected, 0.6 + 0.1 + 0.5);
+  EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 0: disabled", 2s)) << emulator->output();
+  EXPECT_EQ(emulator->output().find("following error"), std::string::npos) << emulator->output();
+}
+
+TEST(BridgeProcess, LateRepliesShowInTheStateStampsAndFaultPastTheRoundTripBound) {
+  // Replies 4 ms late from the start (under the 10 ms bound): the rig runs, but each cycle's read and write
+  // both wait, so states are stamped at least 8 ms apart, and each is stamped at the middle of its read, so it
+  // is at least 2 + 4 ms old when it is published after the write (a stamp taken when the reply arrived
+  // would be 4 ms old: the minimum tells them apart; load only adds). From 5 s on, 14 ms late (over the
+  // bound, under the 20 ms response timeout): FAULT (communication) 0.2 s later.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto emulator = tt::test::start_emulator("late-emulator", 15042, {"--fault", "latency:4@0+5", "--fault", "latency:14@5"});
+  auto bridge = tt::test::start_bridge("late-bridge", 142, 15042);
+  RigPeer peer(142);
+  ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
+  std::vector<double> age_ms;
+  std::vector<double> period_ms;
+  std::int64_t previous_stamp = 0;
+  const auto window_end = t0 + 4500ms;
+  while (std::chrono::steady_clock::now() < window_end) {
+    (void)peer.wait_for(
+        [&](const tt::RigState& s) {
+          age_ms.push_back(1e-6 * static_cast<double>(tt::dds::wall_now_ns() - s.header().stamp_ns()));
+          if (previous_stamp != 0) period_ms.push_back(1e-6 * static_cast<double>(s.header().stamp_ns() - previous_stamp));
+          previous_stamp = s.header().stamp_ns();
+          EXPECT_NE(s.mode(), tt::RIG_MODE_FAULT) << s.fault_text();
+          return false;
+        },
+        50ms);
+  }
+  ASSERT_GT(age_ms.size(), 50U);
+  const double age_min = *std::min_element(age_ms.begin(), age_ms.end());
+  const double period_min = *std::min_element(period_ms.begin(), period_ms.end());
+  spdlog::info("replies 4 ms late: {} states, age at arrival min {:.2f} ms, median {:.2f} ms; stamp period min "
+               "{:.2f} ms, median {:.2f} ms",
+               age_ms.size(), age_min, median(age_ms), period_min, median(period_ms));
+  EXPECT_GE(age_min, 6.0 - 0.3);
+  EXPECT_GE(period_min, 8.0 - 0.3);
+  const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 5s);
+  ASSERT_TRUE(fault) << bridge->output();
+  const double detected = since(t0) - 5.0;
+  spdlog::info("replies 14 ms late reported {:.3f} s after they began: {}", detected, fault->fault_text());
+  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_COMMUNICATION) << fault->fault_text();
+  EXPECT_NE(fault->fault_text().find("replies late: Modbus round trip 1"), std::string::npos) << fault->fault_text();
+  EXPECT_GT(detected, 0.2);
+  EXPECT_LT(detected, 0.2 + 0.5);
+}
+
+TEST(BridgeProcess, BrokenSpringFaultsWhileMoving) {
+  // Moving at 10 mm/s (twice the 5 mm/s rest speed: the at-rest check cannot see it) with the statics'
+  // feed-forward; spring 0 breaks at 6 s: the measured forces leave the feed-forward, FAULT (force limit).
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr double kBreakAt = 6.0;
+  auto emulator = tt::test::start_emulator("spring-moving-emulator", 15043, {"--fault", "break:0@6"});
+  auto bridge = tt::test::start_bridge("spring-moving-bridge", 143, 15043);
+  RigPeer peer(143);
+  ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
+  peer.request(tt::RIG_REQUEST_ENABLE);
+  Mover mover(peer, 0.01, 9000ms);
+  ASSERT_LT(std::chrono::duration<double>(mover.started - t0).count(), kBreakAt - 0.5) << "start-up too slow";
+  std::optional<tt::RigState> before;
+  const auto fault = peer.wait_for(
+      [&](const tt::RigState& s) {
+        if (s.mode() != tt::RIG_MODE_FAULT) before = s;
+        return s.mode() == tt::RIG_MODE_FAULT;
+      },
+      10s);
+  ASSERT_TRUE(fault) << bridge->output();
+  const double detected = since(t0) - kBreakAt;
+  spdlog::info("spring broken at 10 mm/s reported {:.3f} s after it broke: {}", detected, fault->fault_text());
+  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
+  EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
+  ASSERT_TRUE(before);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_GT(std::abs(before->length_rate_measured()[static_cast<std::size_t>(i)]), 0.005) << "moving at the fault";
+  EXPECT_GT(detected, 0.1);
+  EXPECT_LT(detected, 0.1 + 0.5);
 }

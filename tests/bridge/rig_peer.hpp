@@ -2,6 +2,7 @@
 // The test's side of the rig topics: reads tt/rig/state, writes tt/rig/control and (as a fake tt-ik)
 // tt/ik/command; starts tt-rig-emulator and tt-bridge as child processes on a given domain and port.
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "tt/dds/clock.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
@@ -107,16 +109,24 @@ class RigPeer {
     control_.write(c);
   }
 
-  /// Writes commands at 500 Hz for `duration`: l(t) = l0 + rate t. Returns the seq of the last one.
-  std::uint64_t stream(const std::array<double, 3>& l0, double rate, std::chrono::milliseconds duration) {
+  /// Writes commands at 500 Hz for `duration`: l(t) = l0 + rate t. The feed-forward force is 80 N, or, with
+  /// `stiffness` > 0, the unloaded statics' f = k l (the quasi-static truth of a slow pure translation).
+  /// Stops early once `stop` becomes true. Returns the seq of the last one.
+  std::uint64_t stream(const std::array<double, 3>& l0, double rate, std::chrono::milliseconds duration,
+                       double stiffness = 0.0, const std::atomic<bool>* stop = nullptr) {
     const auto start = std::chrono::steady_clock::now();
-    for (auto next = start; next - start < duration; next += 2ms) {
+    for (auto next = start; next - start < duration && !(stop != nullptr && stop->load()); next += 2ms) {
       std::this_thread::sleep_until(next);
       const double t = std::chrono::duration<double>(next - start).count();
       ActuatorCommand c;
-      c.length_commanded({l0[0] + rate * t, l0[1] + rate * t, l0[2] + rate * t});
+      c.header().stamp_ns(dds::wall_now_ns());  // for now, as tt-ik stamps a command with its setpoint's time
+      const std::array<double, 3> l{l0[0] + rate * t, l0[1] + rate * t, l0[2] + rate * t};
+      c.length_commanded(l);
       c.length_rate_commanded({rate, rate, rate});
-      c.force_feedforward({80.0, 80.0, 80.0});
+      if (stiffness > 0.0)
+        c.force_feedforward({stiffness * l[0], stiffness * l[1], stiffness * l[2]});
+      else
+        c.force_feedforward({80.0, 80.0, 80.0});
       commands_.write(c);
     }
     return commands_.last_seq();

@@ -52,7 +52,12 @@ struct Trace {
 /// reverse order when it goes away.
 class Stack {
  public:
-  Stack(const fs::path& deployment_file, int domain) : d_(load(deployment_file)), domain_(domain) {
+  /// `extra_emulator_args` are appended to the rig process named rig-emulator (fault injection).
+  Stack(const fs::path& deployment_file, int domain, const std::vector<std::string>& extra_emulator_args = {})
+      : d_(load(deployment_file)), domain_(domain) {
+    for (auto& p : d_.at("rig").at("processes"))
+      if (p.at("name") == "rig-emulator")
+        for (const auto& a : extra_emulator_args) p["args"].push_back(a);
     const fs::path dir = deployment_file.parent_path();
     env_ = {{"TT_DOMAIN_ID", std::to_string(domain)},
             {"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
@@ -264,4 +269,40 @@ TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
   const std::optional<int> again_status = again->wait(30s);
   ASSERT_TRUE(again_status);
   EXPECT_EQ(WEXITSTATUS(*again_status), 0) << again->output();
+}
+
+TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
+  // Spring 0 breaks 7 s after the emulator started: mid-way through the 6.8 s eq. 31 goal, which starts a few
+  // seconds after the processes do. The actuators are moving fast there, so only the moving check (the
+  // measured forces against tt-ik's feed-forward) can see it.
+  constexpr double kBreakAt = 7.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@7"});
+  RigPeer peer(144);
+  enable(peer, "bridge.json");
+  const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
+  ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
+  ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kBreakAt - 0.5)
+      << "start-up too slow for a mid-goal break";
+  std::optional<tt::RigState> before;
+  const auto fault = peer.wait_for(
+      [&](const tt::RigState& s) {
+        if (s.mode() != tt::RIG_MODE_FAULT) before = s;
+        return s.mode() == tt::RIG_MODE_FAULT;
+      },
+      15s);
+  ASSERT_TRUE(fault) << stack.rig_process(1).output();
+  const double detected = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - kBreakAt;
+  spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
+  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
+  EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
+  ASSERT_TRUE(before);
+  const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
+                      before->length_rate_measured()[2]);
+  EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
+  EXPECT_GT(detected, 0.1);
+  EXPECT_LT(detected, 0.1 + 0.5);
+  const std::optional<int> status = goal->wait(10s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
 }

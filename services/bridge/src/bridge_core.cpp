@@ -1,5 +1,6 @@
 #include "bridge_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,7 +25,10 @@ Vec3 to_vec(const A& a) {
 BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
   validate(config_.mechanism);
   if (!(config_.command_timeout > 0) || !(config_.heartbeat_timeout > 0) || !(config_.sensor_stale_time >= 0) ||
-      !(config_.force_mismatch_max >= 0) || !(config_.payload_mass >= 0))
+      !(config_.force_mismatch_max >= 0) || !(config_.payload_mass >= 0) ||
+      !(config_.force_mismatch_moving_max >= 0) || !(config_.following_error_max >= 0) ||
+      !(config_.round_trip_max >= 0) || !(config_.command_fresh_time > 0) || !(config_.following_error_time > 0) ||
+      !(config_.round_trip_time > 0) || !(config_.force_mismatch_time > 0))
     throw std::invalid_argument("bridge: timeouts must be > 0, thresholds and payload >= 0");
   const ActuatorLimits& lim = config_.mechanism.actuator;
   range_.length_min = lim.length_min;
@@ -40,10 +44,11 @@ void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::
   fault_text_ = fault_text_.empty() ? reason : fault_text_ + "; " + reason;
 }
 
-bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns) {
+bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns) {
   if (!lifecycle_.enabled() || !connected_) return false;
   command_ = command;
   command_steady_ns_ = steady_ns;
+  command_for_steady_ns_ = steady_ns - (late_ns >= 0 && late_ns <= kLateMax ? late_ns : 0);
   command_since_enable_ = true;
   return true;
 }
@@ -73,6 +78,9 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
       heartbeat_changed_ns_ = steady_ns;
       for (auto& t : length_changed_ns_) t = steady_ns;
       force_mismatch_since_ns_ = -1;
+      following_since_ns_ = {-1, -1, -1};
+      slow_since_ns_ = -1;
+      slow_reads_ = 0;
       raised_causes_.clear();
       fault_text_.clear();
       return lifecycle_.request(rig::Request::reset);
@@ -125,7 +133,7 @@ mm::HoldingImage BridgeCore::hold_registers(const Vec3& length, std::uint16_t co
 }
 
 CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
-                              const mm::Result<mm::ControllerStatus>& status) {
+                              const mm::Result<mm::ControllerStatus>& status, double read_round_trip_s) {
   CycleOutput out;
   ++host_heartbeat_;
   if (!status.ok()) {
@@ -169,9 +177,14 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
           static_cast<std::int32_t>(std::lround(st.axis[static_cast<std::size_t>(i)].length / mm::kLengthPerCount));
       length_changed_ns_[static_cast<std::size_t>(i)] = steady_ns;
     }
+    following_since_ns_ = {-1, -1, -1};
+    slow_since_ns_ = -1;
+    slow_reads_ = 0;
     connected_ = true;
     configured_ = true;
   }
+  ++statistics_.cycles;
+  statistics_.round_trip_max = std::max(statistics_.round_trip_max, read_round_trip_s);
 
   Vec3 length;
   Vec3 velocity;
@@ -194,6 +207,19 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   } else if (seconds(steady_ns - heartbeat_changed_ns_) > config_.heartbeat_timeout) {
     raise(tt::RIG_FAULT_CONTROLLER, "heartbeat", fmt::format("servo controller heartbeat stale for more than {} s",
                                                 config_.heartbeat_timeout));
+  }
+  // A link that still answers, but later than the control rate can use: every read slow for round_trip_time
+  // (and at least three of them, so one starved pair of cycles is not a trend).
+  if (config_.round_trip_max > 0 && read_round_trip_s > config_.round_trip_max) {
+    if (slow_since_ns_ < 0) slow_since_ns_ = steady_ns;
+    ++slow_reads_;
+    if (slow_reads_ >= 3 && seconds(steady_ns - slow_since_ns_) >= config_.round_trip_time)
+      raise(tt::RIG_FAULT_COMMUNICATION, "late replies",
+            fmt::format("servo controller replies late: Modbus round trip {:.1f} ms, over {:.1f} ms for {} s",
+                        read_round_trip_s * 1e3, config_.round_trip_max * 1e3, config_.round_trip_time));
+  } else {
+    slow_since_ns_ = -1;
+    slow_reads_ = 0;
   }
   const bool resetting = steady_ns < reset_until_ns_;
   for (int i = 0; i < 3; ++i) {
@@ -223,26 +249,83 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   estimate_pose(s, length, force);
   if (!s.pose_valid()) raise(tt::RIG_FAULT_STROKE_LIMIT, "no fk", "the measured lengths have no forward-kinematics solution");
 
-  // Plausibility of the forces at rest: the described mechanism (unloaded closed form f = k l, or the
-  // statics with gravity) against what the pressures say.
-  if (config_.force_mismatch_max > 0 && velocity.cwiseAbs().maxCoeff() < config_.rest_speed && s.pose_valid()) {
-    Vec3 expected;
-    if (!config_.gravity) {
-      expected = config_.mechanism.k * length;
+  // The target of this cycle while ENABLED: the latest command extrapolated along its rate from the instant it
+  // is for to now, as the twin applies l_cmd(t) = l + rate (t - stamp), clamped to stroke and speed; before the
+  // first command, the lengths held at the enable. (From its stamp, not its arrival: a command that a loaded
+  // host delivers late would otherwise put the target behind the path by the delay, which jitters from one
+  // command to the next: 1.5 mm per ms at eq. 31's speed, a rough target that rings the oil column.)
+  Vec3 target_length = enable_hold_length_;
+  Vec3 target_rate = Vec3::Zero();
+  Vec3 target_force = Vec3::Zero();
+  bool target_from_command = false;
+  bool target_clamped = false;
+  bool target_finite = true;
+  if (lifecycle_.enabled() && command_since_enable_ && command_) {
+    const double age = seconds(steady_ns - command_for_steady_ns_);
+    const rig::SafeCommand safe =
+        rig::make_safe(config_.mechanism.actuator,
+                       to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age,
+                       to_vec(command_->length_rate_commanded()));
+    const Vec3 ff = to_vec(command_->force_feedforward());
+    if (!safe.finite || !ff.allFinite()) {
+      target_finite = false;
     } else {
-      Wrench load;
-      load.force = Vec3(0.0, 0.0, -(config_.mechanism.platform.mass + config_.payload_mass) * config_.gravity_acceleration);
-      const StaticsResult r = forward_statics(config_.mechanism, length, load);
-      expected = r.exists ? r.loading.force : force;
+      target_length = safe.length;
+      target_rate = safe.rate;
+      target_force = ff.cwiseMax(-range_.force_abs_max).cwiseMin(range_.force_abs_max);
+      target_from_command = age <= config_.command_fresh_time;
+      target_clamped = safe.clamped;
     }
-    const double mismatch = (force - expected).cwiseAbs().maxCoeff();
-    if (mismatch > config_.force_mismatch_max) {
+  }
+
+  // Plausibility of the forces: what the pressures say against what the described mechanism needs. Following a
+  // fresh command, tt-ik's feed-forward is the prediction for this instant (pose, inertia, spring damping);
+  // the chamber force also carries the cylinder's friction, which the pressures see and the platform does not,
+  // so the described friction at the measured velocity is taken off first. At rest (no fresh command), the
+  // statics at the measured lengths: the unloaded closed form f = k l, or forward statics with gravity.
+  const bool at_rest = velocity.cwiseAbs().maxCoeff() < config_.rest_speed;
+  const bool check_moving = config_.force_mismatch_moving_max > 0 && lifecycle_.enabled() && target_from_command &&
+                            !target_clamped && s.pose_valid();
+  const bool check_rest = !check_moving && config_.force_mismatch_max > 0 && at_rest && s.pose_valid() &&
+                          !(lifecycle_.enabled() && target_from_command);
+  if (check_moving || check_rest) {
+    double mismatch = 0.0;
+    double bound = 0.0;
+    if (check_moving) {
+      const dynamics::HydraulicParams& h = config_.hydraulic;
+      Vec3 platform_force;
+      for (int i = 0; i < 3; ++i)
+        platform_force[i] = force[i] - h.viscous_friction * velocity[i] -
+                            h.coulomb_friction * std::tanh(velocity[i] / h.coulomb_speed);
+      mismatch = (platform_force - target_force).cwiseAbs().maxCoeff();
+      bound = config_.force_mismatch_moving_max;
+      statistics_.force_mismatch_moving_max = std::max(statistics_.force_mismatch_moving_max, mismatch);
+    } else {
+      Vec3 expected;
+      if (!config_.gravity) {
+        expected = config_.mechanism.k * length;
+      } else {
+        Wrench load;
+        load.force =
+            Vec3(0.0, 0.0, -(config_.mechanism.platform.mass + config_.payload_mass) * config_.gravity_acceleration);
+        const StaticsResult r = forward_statics(config_.mechanism, length, load);
+        expected = r.exists ? r.loading.force : force;
+      }
+      mismatch = (force - expected).cwiseAbs().maxCoeff();
+      bound = config_.force_mismatch_max;
+      statistics_.force_mismatch_rest_max = std::max(statistics_.force_mismatch_rest_max, mismatch);
+    }
+    if (mismatch > bound) {
       if (force_mismatch_since_ns_ < 0) force_mismatch_since_ns_ = steady_ns;
       if (seconds(steady_ns - force_mismatch_since_ns_) >= config_.force_mismatch_time)
         raise(tt::RIG_FAULT_FORCE_LIMIT, "force mismatch",
-              fmt::format("measured forces disagree with the described mechanism at rest by {:.1f} N (broken spring "
-                          "or unexpected load?)",
-                          mismatch));
+              check_moving
+                  ? fmt::format("measured forces disagree with the feed-forward while moving by {:.1f} N (bound "
+                                "{:.1f} N; broken spring or unexpected load?)",
+                                mismatch, bound)
+                  : fmt::format("measured forces disagree with the described mechanism at rest by {:.1f} N (bound "
+                                "{:.1f} N; broken spring or unexpected load?)",
+                                mismatch, bound));
     } else {
       force_mismatch_since_ns_ = -1;
     }
@@ -250,55 +333,59 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     force_mismatch_since_ns_ = -1;
   }
 
-  // Command timeout (the twin's rule): the stream stopped while the last command still moved.
+  // The bridge's own following-error check: an axis that does not follow its target (a stuck valve, a
+  // seized rod) faults here even when the controller's own check is looser or switched off.
+  for (int i = 0; i < 3; ++i) {
+    auto& since = following_since_ns_[static_cast<std::size_t>(i)];
+    if (!lifecycle_.enabled() || !target_finite || config_.following_error_max <= 0) {
+      since = -1;
+      continue;
+    }
+    const double error = std::abs(target_length[i] - length[i]);
+    statistics_.following_error_max = std::max(statistics_.following_error_max, error);
+    if (error <= config_.following_error_max) {
+      since = -1;
+    } else {
+      if (since < 0) since = steady_ns;
+      if (seconds(steady_ns - since) >= config_.following_error_time)
+        raise(tt::RIG_FAULT_CONTROLLER, fmt::format("axis {} following", i),
+              fmt::format("axis {} does not follow: target {:.4f} m, measured {:.4f} m (over {:.0f} mm for {} s)", i,
+                          target_length[i], length[i], config_.following_error_max * 1e3,
+                          config_.following_error_time));
+    }
+  }
+
+  // Command timeout (the twin's rule): the stream stopped while the last one still moved.
   if (lifecycle_.enabled() && command_) {
     const bool moving = to_vec(command_->length_rate_commanded()).cwiseAbs().maxCoeff() > rig::kMovingRate;
     if (rig::command_timed_out(moving, seconds(steady_ns - command_steady_ns_), config_.command_timeout))
       raise(tt::RIG_FAULT_COMMAND_TIMEOUT, "timeout",
             fmt::format("no command for more than {} s while moving; holding", config_.command_timeout));
   }
+  if (!target_finite) raise(tt::RIG_FAULT_INTERNAL, "non-finite", "a non-finite command reached the bridge");
 
-  // What to write.
+  // What to write (a fault raised above has already left ENABLED: nothing of this cycle's command is written).
   if (lifecycle_.enabled()) {
     hold_valid_ = false;
+    if (command_since_enable_ && command_) {
+      if (last_command_seq_ != command_->header().seq()) clamped_ = target_clamped;
+      last_command_seq_ = command_->header().seq();
+    }
     mm::HostCommand c;
     c.host_heartbeat = host_heartbeat_;
-    Vec3 target_length = enable_hold_length_;
-    Vec3 target_rate = Vec3::Zero();
-    Vec3 target_force = Vec3::Zero();
-    if (command_since_enable_ && command_) {
-      // Extrapolated along the commanded rate to now, as the twin applies l_cmd(t) = l + rate (t - t_cmd).
-      const double age = seconds(steady_ns - command_steady_ns_);
-      const rig::SafeCommand safe =
-          rig::make_safe(config_.mechanism.actuator,
-                         to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age,
-                         to_vec(command_->length_rate_commanded()));
-      const Vec3 ff = to_vec(command_->force_feedforward());
-      if (!safe.finite || !ff.allFinite()) {
-        raise(tt::RIG_FAULT_INTERNAL, "non-finite", "a non-finite command reached the bridge");
-      } else {
-        target_length = safe.length;
-        target_rate = safe.rate;
-        target_force = ff.cwiseMax(-range_.force_abs_max).cwiseMin(range_.force_abs_max);
-        if (last_command_seq_ != command_->header().seq()) clamped_ = safe.clamped;
-        last_command_seq_ = command_->header().seq();
-      }
+    for (int i = 0; i < 3; ++i) {
+      mm::AxisCommand& a = c.axis[static_cast<std::size_t>(i)];
+      a.length_target = std::clamp(target_length[i], range_.length_min, range_.length_max);
+      a.rate_target = target_rate[i];
+      a.force_feedforward = target_force[i];
+      a.control = mm::kControlEnable;
     }
-    if (lifecycle_.enabled()) {
-      for (int i = 0; i < 3; ++i) {
-        mm::AxisCommand& a = c.axis[static_cast<std::size_t>(i)];
-        a.length_target = std::clamp(target_length[i], range_.length_min, range_.length_max);
-        a.rate_target = target_rate[i];
-        a.force_feedforward = target_force[i];
-        a.control = mm::kControlEnable;
-      }
-      mm::Result<mm::HoldingImage> image = mm::encode_command(c, range_);
-      if (image.ok()) {
-        out.write = *image.value;
-        ++commands_written_;
-      } else {
-        raise(tt::RIG_FAULT_INTERNAL, "encode", "command not encodable: " + image.error);
-      }
+    mm::Result<mm::HoldingImage> image = mm::encode_command(c, range_);
+    if (image.ok()) {
+      out.write = *image.value;
+      ++commands_written_;
+    } else {
+      raise(tt::RIG_FAULT_INTERNAL, "encode", "command not encodable: " + image.error);
     }
   }
   if (!lifecycle_.enabled()) {

@@ -8,10 +8,12 @@
 // commands written) -> FAULT / ESTOP (axes disabled: the controller holds; only RESET leaves, into DISABLED).
 // The DDS behaviour is the twin's (tt::rig::RigLifecycle, make_safe, command_timed_out are shared).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "tt/core/statics.hpp"
 #include "tt/dynamics/model.hpp"
@@ -45,6 +47,23 @@ struct BridgeConfig {
   double force_mismatch_max{15.0};
   double force_mismatch_time{0.1};        ///< [s]
   double rest_speed{0.005};               ///< [m/s]
+  /// While ENABLED and following a command received at most command_fresh_time ago (not clamped), the
+  /// platform-side force (chamber force minus the described cylinder friction at the measured velocity) is
+  /// compared with the command's feed-forward force: tt-ik's prediction for this instant, inertia included.
+  /// Further apart than this for force_mismatch_time -> FAULT (RIG_FAULT_FORCE_LIMIT): a spring that breaks
+  /// mid-goal is caught while moving, not only once the platform settles [N]; 0 disables.
+  double force_mismatch_moving_max{15.0};
+  double command_fresh_time{0.02};        ///< [s]
+  /// While ENABLED, |target written - measured length| above this for following_error_time -> FAULT
+  /// (RIG_FAULT_CONTROLLER): an axis that does not follow (a stuck valve) is caught by the bridge even when the
+  /// controller's own check is looser or off [m]; 0 disables.
+  double following_error_max{0.03};
+  double following_error_time{0.1};       ///< [s]
+  /// Every status read whose Modbus round trip took longer than this, for round_trip_time, -> FAULT
+  /// (RIG_FAULT_COMMUNICATION): a link that answers, but too late for the control rate [s]; 0 disables.
+  /// (A reply later than the response timeout is a miss, then a lost link, whatever this says.)
+  double round_trip_max{0.01};
+  double round_trip_time{0.2};            ///< [s]
   double reset_pulse_time{0.02};          ///< RESET bit held this long; controller faults ignored meanwhile [s]
 };
 
@@ -59,17 +78,23 @@ class BridgeCore {
   /// Throws std::invalid_argument for an invalid mechanism or timeouts.
   explicit BridgeCore(BridgeConfig config);
 
-  /// The latest command from tt/ik/command, received at steady time `steady_ns`. Refused (ignored) unless
-  /// ENABLED; returns false then.
-  bool on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns);
+  /// The latest command from tt/ik/command, received at steady time `steady_ns`, `late_ns` after the instant it
+  /// is for (its stamp, in the run's clock; 0 when the clocks are not comparable). The command is extrapolated
+  /// from that instant; a lateness outside 0..kLateMax is taken as 0 (a stamp from the future or a far older
+  /// one is a clock mismatch or no stamp, not a delay). Refused (ignored) unless ENABLED; returns false then.
+  bool on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns = 0);
+  static constexpr std::int64_t kLateMax = 100'000'000;  ///< [ns]
   /// A lifecycle request from tt/rig/control; returns a refusal message or "".
   std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
 
   /// One cycle at steady time `steady_ns` (stamp `stamp_ns` in the run's time base). `status` is the decoded
   /// controller status, or nullopt with `error` when the controller could not be read (connection lost or
   /// a register value rejected).
+  /// `read_round_trip_s` is how long the read of `status` took (request sent to reply decoded) [s]; 0 when
+  /// unknown. The state's stamp is `stamp_ns`: the caller passes the instant of the measurement.
   [[nodiscard]] CycleOutput cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
-                                  const modbus_map::Result<modbus_map::ControllerStatus>& status);
+                                  const modbus_map::Result<modbus_map::ControllerStatus>& status,
+                                  double read_round_trip_s = 0.0);
 
   /// A write that failed in transport (the read of the same cycle worked): the link is gone, as for a failed
   /// read (RIG_FAULT_COMMUNICATION).
@@ -85,6 +110,17 @@ class BridgeCore {
   /// Commands written to the controller with ENABLE set since start (the fault tests read it via logs).
   [[nodiscard]] long commands_written() const { return commands_written_; }
 
+  /// Worst values of the supervised quantities since the last take_statistics(), for the operator's log (what
+  /// the thresholds above are tuned against).
+  struct Statistics {
+    double following_error_max{0.0};      ///< [m], while ENABLED
+    double force_mismatch_moving_max{0.0};  ///< [N], measured platform force vs feed-forward, fresh commands
+    double force_mismatch_rest_max{0.0};  ///< [N], measured vs statics, at rest
+    double round_trip_max{0.0};           ///< [s]
+    long cycles{0};
+  };
+  [[nodiscard]] Statistics take_statistics() { return std::exchange(statistics_, Statistics{}); }
+
  private:
   void raise(std::uint32_t bits, const std::string& cause, const std::string& reason);
   void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
@@ -98,7 +134,8 @@ class BridgeCore {
   std::string comm_error_{};
   // latest command
   std::optional<tt::ActuatorCommand> command_{};
-  std::int64_t command_steady_ns_{0};
+  std::int64_t command_steady_ns_{0};      ///< when the latest command arrived (the timeout counts from here)
+  std::int64_t command_for_steady_ns_{0};  ///< the instant it is for, on the steady clock
   bool command_since_enable_{false};
   std::uint64_t last_command_seq_{0};
   bool clamped_{false};
@@ -112,6 +149,10 @@ class BridgeCore {
   std::array<std::int32_t, 3> length_counts_previous_{};
   std::array<std::int64_t, 3> length_changed_ns_{};
   std::int64_t force_mismatch_since_ns_{-1};
+  std::array<std::int64_t, 3> following_since_ns_{-1, -1, -1};
+  std::int64_t slow_since_ns_{-1};
+  int slow_reads_{0};
+  Statistics statistics_{};
   std::int64_t reset_until_ns_{0};
   std::uint16_t host_heartbeat_{0};
   long commands_written_{0};

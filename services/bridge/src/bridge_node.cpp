@@ -66,7 +66,10 @@ BridgeNode::BridgeNode(dds::Node& node, BridgeOptions options)
 
 void BridgeNode::on_commands() {
   commands_.take_all([this](const tt::ActuatorCommand& c, const auto&) {
-    (void)core_.on_command(c, dds::steady_now_ns());
+    // In wall time a command's stamp is on this host's clock (or one synchronised with it): how late it came.
+    const std::int64_t late =
+        node_.clock().base() == dds::TimeBase::wall ? node_.clock().now_ns() - c.header().stamp_ns() : 0;
+    (void)core_.on_command(c, dds::steady_now_ns(), late);
   });
 }
 
@@ -100,7 +103,13 @@ void BridgeNode::on_cycle() {
   }
   const bool was_connected = client_.connected();
   bool missed = false;
+  // The state is stamped at the middle of the read's round trip, the best estimate of when the controller
+  // sampled it: a consumer's `now - stamp` is the age of the measurement, late replies included.
+  const std::int64_t stamp_before = node_.clock().now_ns();
+  const std::int64_t read_start = dds::steady_now_ns();
   const modbus_map::Result<modbus_map::ControllerStatus> status = client_.read_status(core_.range(), &missed);
+  const std::int64_t read_end = dds::steady_now_ns();
+  const std::int64_t stamp = stamp_before + (node_.clock().now_ns() - stamp_before) / 2;
   if (missed) {
     // Tolerated once or twice in a row: no state, no write this cycle (the controller holds its last target;
     // its own host watchdog is 0.1 s).
@@ -113,7 +122,7 @@ void BridgeNode::on_cycle() {
   } else if (was_connected && !client_.connected()) {
     back_off(status.error);
   }
-  CycleOutput out = core_.cycle(now, node_.clock().now_ns(), status);
+  CycleOutput out = core_.cycle(read_end, stamp, status, was_connected ? 1e-9 * static_cast<double>(read_end - read_start) : 0.0);
   if (out.write && client_.connected()) {
     std::string error;
     if (!client_.write_command(*out.write, error)) {
@@ -122,6 +131,21 @@ void BridgeNode::on_cycle() {
     }
   }
   if (out.state) {
+    // The supervised quantities' worst values, every 10 s while ENABLED and when it ends: what an operator
+    // tunes the fault thresholds against on a real rig.
+    const bool enabled = out.state->mode() == tt::RIG_MODE_ENABLED;
+    if ((enabled && read_end - statistics_since_ns_ > 10'000'000'000) ||
+        (!enabled && last_mode_ == tt::RIG_MODE_ENABLED)) {
+      const BridgeCore::Statistics st = core_.take_statistics();
+      node_.log().info("over {} cycles: following error max {:.2f} mm, force vs feed-forward max {:.1f} N, force vs "
+                       "statics at rest max {:.1f} N, Modbus read round trip max {:.2f} ms",
+                       st.cycles, st.following_error_max * 1e3, st.force_mismatch_moving_max,
+                       st.force_mismatch_rest_max, st.round_trip_max * 1e3);
+      statistics_since_ns_ = read_end;
+    } else if (!enabled) {
+      (void)core_.take_statistics();
+      statistics_since_ns_ = read_end;
+    }
     if (!published_once_ || out.state->mode() != last_mode_) {
       node_.log().info("rig {}{}{} ({} commands written so far)", mode_name(out.state->mode()),
                        out.state->fault_text().empty() ? "" : ": ", out.state->fault_text(), core_.commands_written());

@@ -51,6 +51,7 @@ class BridgeNode {
   tt::RigMode last_mode_{tt::RIG_MODE_DISABLED};
   bool published_once_{false};
   long missed_cycles_{0};
+  std::int64_t statistics_since_ns_{0};
 };
 
 }  // namespace tt::bridge

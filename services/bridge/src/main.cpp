@@ -26,7 +26,13 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --mechanism FILE        default: $TT_MECHANISM_FILE, else the paper's rig
   --heartbeat-timeout S   controller heartbeat unchanged this long faults (default 0.05)
   --sensor-stale S        a measured length unchanged to the count this long faults; 0 off (default 0.2)
-  --force-mismatch N      at rest, measured forces this far from the mechanism's fault; 0 off (default 15)
+  --force-mismatch N      at rest, measured forces this far from the mechanism's statics for 0.1 s fault;
+                          0 off (default 15)
+  --force-mismatch-moving N
+                          following a fresh command, measured forces (less the cylinder friction) this far
+                          from its feed-forward for 0.1 s fault; 0 off (default 15)
+  --following-error M     an enabled axis this far from its target for 0.1 s faults; 0 off (default 0.03)
+  --round-trip-max S      every Modbus read slower than this for 0.2 s faults; 0 off (default 0.01)
   --response-timeout S    per Modbus request (default 0.02)
   --misses N              consecutive read timeouts tolerated (cycle skipped) before the link counts as lost
                           (default 2)
@@ -64,7 +70,18 @@ int main(int argc, char** argv) {
     options.core.heartbeat_timeout = args.positive("--heartbeat-timeout", options.core.heartbeat_timeout);
     options.core.sensor_stale_time = args.number("--sensor-stale", options.core.sensor_stale_time);
     options.core.force_mismatch_max = args.number("--force-mismatch", options.core.force_mismatch_max);
+    auto non_negative = [&args](const std::string& name, double fallback) {
+      const double x = args.number(name, fallback);
+      if (x < 0) throw std::invalid_argument(name + ": must be >= 0 (0: off)");
+      return x;
+    };
+    options.core.force_mismatch_moving_max =
+        non_negative("--force-mismatch-moving", options.core.force_mismatch_moving_max);
+    options.core.following_error_max = non_negative("--following-error", options.core.following_error_max);
+    options.core.round_trip_max = non_negative("--round-trip-max", options.core.round_trip_max);
     options.response_timeout = args.positive("--response-timeout", options.response_timeout);
+    if (options.core.round_trip_max >= options.response_timeout)
+      throw std::invalid_argument("--round-trip-max: must be below --response-timeout (a slower reply is a miss)");
     const double misses = args.number("--misses", options.misses_allowed);
     if (misses < 0 || misses > 100 || misses != static_cast<int>(misses))
       throw std::invalid_argument("--misses: must be an integer in 0..100");

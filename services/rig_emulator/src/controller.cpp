@@ -68,7 +68,7 @@ void Controller::break_spring(int spring) {
   sim_ = dynamics::Simulator(broken, state, dynamics::CommandSchedule::ramp(state.t, command.length, command.rate));
 }
 
-mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding) {
+mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding, double holding_written_t) {
   if (failed_) return last_image_;
   const mm::Result<mm::HostCommand> decoded = mm::decode_command(holding, range_);
   if (decoded.ok() && decoded.value->host_heartbeat != host_heartbeat_previous_) {
@@ -120,7 +120,7 @@ mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding
       if (c.length_target != a.target_length || c.rate_target != a.target_rate) {
         a.target_length = c.length_target;
         a.target_rate = c.rate_target;
-        a.target_t = now;
+        a.target_t = holding_written_t >= 0.0 ? holding_written_t : now;
       }
       length[i] = std::clamp(a.target_length + a.target_rate * (now - a.target_t),
                              options_.model.mechanism.actuator.length_min, options_.model.mechanism.actuator.length_max);

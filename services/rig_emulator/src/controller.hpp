@@ -43,8 +43,12 @@ class Controller {
   explicit Controller(ControllerOptions options);
 
   /// Advances the model to t (seconds since start, increasing) with the command of `holding` applied from the
-  /// previous step on, and returns the input registers at t.
-  [[nodiscard]] modbus_map::InputImage step(double t, std::span<const std::uint16_t> holding);
+  /// previous step on, and returns the input registers at t. `holding_written_t` is when the host wrote those
+  /// registers (same time base; < 0: unknown, taken as the previous step's time): a new target is interpolated
+  /// from that instant, so a cycle that runs late and catches up in quick steps still sees each target where
+  /// the host meant it for the instant each step stands for, instead of a step ahead by the lateness.
+  [[nodiscard]] modbus_map::InputImage step(double t, std::span<const std::uint16_t> holding,
+                                            double holding_written_t = -1.0);
 
   // Fault injection (see faults.hpp).
   void freeze_sensor(int axis) { frozen_.at(static_cast<std::size_t>(axis)) = true; }

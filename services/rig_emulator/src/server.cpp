@@ -57,7 +57,8 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
   std::fflush(stdout);
   spdlog::info("serving the register map (version {}) on 127.0.0.1:{}", mm::kMapVersion, port);
 
-  std::mutex mutex;  // guards the mapping between the controller thread and the Modbus replies
+  std::mutex mutex;  // guards the mapping and holding_written_t between the controller thread and the replies
+  double holding_written_t = -1.0;  // when the host last wrote the holding registers [s since start]
   const Clock::time_point start = Clock::now();
   {
     const mm::InputImage image = controller.step(0.0, std::span<const std::uint16_t>(mapping->tab_registers,
@@ -92,11 +93,13 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
       }
       if (hung) continue;
       std::array<std::uint16_t, mm::kHoldingCount> holding{};
+      double written_t = -1.0;
       {
         const std::lock_guard lock(mutex);
         std::copy_n(mapping->tab_registers, mm::kHoldingCount, holding.begin());
+        written_t = holding_written_t;
       }
-      const mm::InputImage image = controller.step(t, holding);
+      const mm::InputImage image = controller.step(t, holding, written_t);
       {
         const std::lock_guard lock(mutex);
         std::copy(image.begin(), image.end(), mapping->tab_input_registers);
@@ -164,6 +167,10 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
         if (latency > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(latency));
         const std::lock_guard lock(mutex);
         modbus_reply(ctx.get(), query, rc, mapping.get());
+        const int function = query[modbus_get_header_length(ctx.get())];
+        if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS || function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
+            function == MODBUS_FC_WRITE_AND_READ_REGISTERS)
+          holding_written_t = seconds_since(start);
         ++it;
       } else if (rc == -1) {
         spdlog::info("client disconnected (fd {})", fd);
