@@ -14,6 +14,7 @@ else()
   target_include_directories(bench_loop_latency PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
 endif()
 # The binaries it starts by default are those of this build; they are built with it.
-target_compile_definitions(bench_loop_latency PRIVATE "TT_BENCH_BIN_DIR=\"$<TARGET_FILE_DIR:bench_loop_pingpong>\"")
+target_compile_definitions(bench_loop_latency PRIVATE "TT_BENCH_BIN_DIR=\"$<TARGET_FILE_DIR:bench_loop_pingpong>\""
+                           "TT_BENCH_KEYSTORE_SCRIPT=\"${PROJECT_SOURCE_DIR}/deploy/security/make-keystore.sh\"")
 add_dependencies(bench_loop_latency bench_loop_pingpong tt-twin tt-ik tt-planner tt-mission)
 tt_warnings(bench_loop_latency)

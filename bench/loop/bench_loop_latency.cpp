@@ -8,7 +8,10 @@
 //      circle; tt-mission measures setpoint -> command -> state from source timestamps (Setpoint seq -> the
 //      ActuatorCommand answering it -> the first RigState acknowledging that command), read from its
 //      summary.json;
-// and prints both, the ratios loop / one-way at p50 and p99, and the deadline misses. Not a ctest test: a
+// and prints both, the ratios loop / one-way at p50 and p99, and the deadline misses. With --secure (issue 7
+// item 5) the same loop runs a second time in the same bench run with the `secure` profile (DDS Security:
+// every process its own certificate and permissions, everything encrypted), and both loops are printed side by
+// side with the difference: the cost of security. Not a ctest test: a
 // figure, bounded in time, that leaves no process and no /dev/shm/fastrtps_* segment of its own behind.
 
 #include <fcntl.h>
@@ -62,7 +65,19 @@ both with their ratio and the deadline misses. Takes about 15 s; uses DDS domain
   --keep               keep the work directory
   --bin-dir DIR        where tt-twin, tt-ik, tt-planner, tt-mission, bench_loop_pingpong are (default: the
                        build they were built in)
+  --secure             after the local loop, run the same loop with the `secure` profile (domain D+2) and print
+                       both side by side; the keystore is made in the work directory by make-keystore.sh
+  --keystore DIR       with --secure: use this keystore (deploy/security/make-keystore.sh DIR) instead
 )";
+
+/// The profile a loop run uses: the `local` one from the DDS options, or the secure keystore's, where each
+/// process has a participant profile of its own (tt_secure_<name>: its certificate and permissions).
+struct LoopProfile {
+  std::string label;      // "local" or "secure"
+  fs::path file;          // the XML profile file
+  std::string profile;    // local: the participant profile of every process
+  bool secure{false};     // secure: tt_secure_<process> per process
+};
 
 struct Options {
   double rate_hz{1000.0};
@@ -75,14 +90,25 @@ struct Options {
   bool keep{false};
   fs::path bin_dir;
   tt::dds::DdsOptions dds;
+  bool secure{false};
+  fs::path keystore;  // empty: made in the work directory
 };
 
+/// The participant profile of `process` (tt-twin, tt-ik, tt-planner, tt-mission, or the bench's observer).
+std::string profile_for(const LoopProfile& p, const std::string& process) {
+  if (!p.secure) return p.profile;
+  // The observer reads every topic of the loop: tt-record's grant (subscribe tt/*, publish only tt/health).
+  if (process == "bench_loop_latency") return "tt_secure_record";
+  return "tt_secure_" + (process.starts_with("tt-") ? process.substr(3) : process);
+}
+
 /// The DDS options every child gets: the profile file and name, and its domain.
-std::vector<std::string> dds_args(const Options& o, int domain) {
-  std::vector<std::string> a{"--domain", std::to_string(domain), "--profile", o.dds.profile};
-  const fs::path file = o.dds.profile_file.empty() ? tt::dds::default_profile_file() : o.dds.profile_file;
-  a.insert(a.end(), {"--profile-file", file.string()});
-  return a;
+std::vector<std::string> dds_args(const LoopProfile& p, const std::string& process, int domain) {
+  return {"--domain", std::to_string(domain), "--profile", profile_for(p, process), "--profile-file", p.file.string()};
+}
+
+LoopProfile local_profile(const Options& o) {
+  return {"local", o.dds.profile_file.empty() ? tt::dds::default_profile_file() : o.dds.profile_file, o.dds.profile, false};
 }
 
 std::vector<std::string> command(const fs::path& exe, std::vector<std::string> args, const std::vector<std::string>& dds) {
@@ -249,7 +275,7 @@ PingPong start_pingpong(const Options& o, const fs::path& dir, int domain) {
                                         "--warmup", "0.5"};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), common.begin(), common.end());
-    return command(exe, a, dds_args(o, domain));
+    return command(exe, a, dds_args(local_profile(o), "bench_loop_pingpong", domain));
   };
   PingPong p;
   p.pong = std::make_unique<ChildProcess>(with({"--role", "pong", "--out", (dir / "pong.json").string()}),
@@ -275,20 +301,21 @@ std::pair<nlohmann::json, nlohmann::json> finish_pingpong(PingPong& p, const Opt
 }
 
 /// Runs the loop; returns tt-mission's summary and the stage observer's figures.
-std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const fs::path& dir, int domain,
-                                                   const std::function<void()>& on_started) {
+std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopProfile& profile, const fs::path& dir,
+                                                   int domain, const std::function<void()>& on_started) {
   tt::dds::DdsOptions observer_dds = o.dds;
   observer_dds.domain_id = domain;
+  observer_dds.profile_file = profile.file;
+  observer_dds.profile = profile_for(profile, "bench_loop_latency");
   tt::dds::Node node{{.name = "bench_loop_latency", .dds = observer_dds, .time_base = tt::dds::TimeBase::wall,
                       .health_period = std::chrono::milliseconds(0)}};
   StageObserver observer(node);
   // Wakes the loop now and then, so that it sees tt-mission exit even when no sample arrives.
   node.loop().every(50ms, [] {});
-  const auto dds = dds_args(o, domain);
   const std::string rate = std::to_string(o.rate_hz);
   const std::map<std::string, std::string> env{{"TT_TIME_BASE", "wall"}};
   auto start = [&](const char* name, std::vector<std::string> args) {
-    return std::make_unique<ChildProcess>(command(o.bin_dir / name, std::move(args), dds), env,
+    return std::make_unique<ChildProcess>(command(o.bin_dir / name, std::move(args), dds_args(profile, name, domain)), env,
                                           (dir / (std::string(name) + ".log")).string());
   };
   std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> services;
@@ -327,6 +354,51 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const fs::p
 
 double ratio(double loop, double base) { return base > 0.0 ? loop / base : 0.0; }
 
+/// The secure profile's keystore: --keystore, or one made in `dir` by deploy/security/make-keystore.sh.
+fs::path make_keystore(const Options& o, const fs::path& dir) {
+  if (!o.keystore.empty()) {
+    if (!fs::exists(o.keystore / "secure.xml"))
+      throw std::invalid_argument("--keystore " + o.keystore.string() + ": no secure.xml (make it with make-keystore.sh)");
+    return o.keystore;
+  }
+  const fs::path keystore = dir / "keystore";
+  const std::string script = TT_BENCH_KEYSTORE_SCRIPT;
+  ChildProcess maker({"/bin/bash", script, keystore.string(), "--processes", "twin,ik,planner,mission,record"}, {},
+                     (dir / "make-keystore.log").string());
+  const std::optional<int> status = wait_child(maker, 60s);
+  if (!status || *status != 0) {
+    if (!status) maker.stop();
+    throw std::runtime_error("make-keystore.sh failed (see " + (dir / "make-keystore.log").string() + ")");
+  }
+  return keystore;
+}
+
+/// The local and the secure loop side by side, and the difference: what security costs per loop turn.
+void print_secure(const nlohmann::json& local, const nlohmann::json& local_stages, const nlohmann::json& secure,
+                  const nlohmann::json& secure_stages) {
+  std::printf("\n  the same loop with the secure profile (PKI-DH, access control, AES-GCM on everything), same run:\n");
+  std::printf("  %-34s %17s %17s %17s\n", "latency [us]  local | secure", "p50", "p99", "max");
+  const auto row = [](const char* what, const nlohmann::json& a, const nlohmann::json& b) {
+    std::printf("  %-34s %8.0f|%-8.0f %8.0f|%-8.0f %8.0f|%-8.0f\n", what, a["p50"].get<double>(), b["p50"].get<double>(),
+                a["p99"].get<double>(), b["p99"].get<double>(), a["max"].get<double>(), b["max"].get<double>());
+  };
+  row("loop setpoint -> command -> state", local["latency_us"], secure["latency_us"]);
+  row("  (observer) setpoint -> state", local_stages["setpoint_to_state_us"], secure_stages["setpoint_to_state_us"]);
+  row("  (observer) setpoint -> command", local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"]);
+  row("  (observer) command -> state", local_stages["command_to_state_us"], secure_stages["command_to_state_us"]);
+  const auto diff = [](const nlohmann::json& a, const nlohmann::json& b, const char* q) {
+    return b[q].get<double>() - a[q].get<double>();
+  };
+  std::printf("  cost of security: loop p50 %+.0f us, p99 %+.0f us; tt-ik hop p50 %+.0f us, p99 %+.0f us\n",
+              diff(local["latency_us"], secure["latency_us"], "p50"), diff(local["latency_us"], secure["latency_us"], "p99"),
+              diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p50"),
+              diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p99"));
+  std::printf("  secure deadline misses: loop %zu states more than two periods after their setpoint, %zu tt-ik answers "
+              "over a period, %zu RigState QoS deadlines\n",
+              secure["deadline_misses"].get<std::size_t>(), secure_stages["setpoint_to_command_over_period"].get<std::size_t>(),
+              secure.value("rig_state_deadlines_missed", std::size_t{0}));
+}
+
 void print_row(const char* what, const nlohmann::json& s) {
   std::printf("  %-34s %9.0f %9.0f %9.0f %8zu\n", what, s["p50"].get<double>(), s["p99"].get<double>(),
               s["max"].get<double>(), s["count"].get<std::size_t>());
@@ -349,19 +421,27 @@ int run(const Options& o) {
   const std::set<std::string> shm_before = shm_files();
   const std::string load_before = load_average();
   const auto t0 = std::chrono::steady_clock::now();
-  const int pingpong_domain = o.dds.domain_id, loop_domain = o.dds.domain_id + 1;
+  const int pingpong_domain = o.dds.domain_id, loop_domain = o.dds.domain_id + 1, secure_domain = o.dds.domain_id + 2;
 
-  nlohmann::json ping, pong, summary, stages;
+  nlohmann::json ping, pong, summary, stages, secure_summary, secure_stages;
   std::string error;
   try {
     if (o.concurrent) {
       PingPong p;
-      std::tie(summary, stages) = run_loop(o, dir, loop_domain, [&] { p = start_pingpong(o, dir, pingpong_domain); });
+      std::tie(summary, stages) =
+          run_loop(o, local_profile(o), dir, loop_domain, [&] { p = start_pingpong(o, dir, pingpong_domain); });
       std::tie(ping, pong) = finish_pingpong(p, o, dir);
     } else {
       PingPong p = start_pingpong(o, dir, pingpong_domain);
       std::tie(ping, pong) = finish_pingpong(p, o, dir);
-      std::tie(summary, stages) = run_loop(o, dir, loop_domain, [] {});
+      std::tie(summary, stages) = run_loop(o, local_profile(o), dir, loop_domain, [] {});
+    }
+    if (o.secure) {
+      // The same loop, right after, with the secure profile: same machine, same build, same run.
+      const fs::path secure_dir = dir / "secure";
+      fs::create_directories(secure_dir);
+      const LoopProfile secure{"secure", make_keystore(o, secure_dir) / "secure.xml", "", true};
+      std::tie(secure_summary, secure_stages) = run_loop(o, secure, secure_dir, secure_domain, [] {});
     }
   } catch (const std::exception& e) {
     error = e.what();
@@ -405,6 +485,7 @@ int run(const Options& o) {
                 summary["trajectories"][0]["max_error_m"].get<double>(), summary["trajectories"][0]["rms_error_m"].get<double>());
   else
     std::printf("  eq. 31 tracking: not scored in wall time (tt-mission pairs truth and setpoints by equal stamps)\n");
+  if (o.secure) print_secure(summary, stages, secure_summary, secure_stages);
   std::fflush(stdout);
 
   if (!o.out.empty()) {
@@ -421,7 +502,14 @@ int run(const Options& o) {
                                      {"stages", stages},
                                      {"trajectories", summary["trajectories"]}}},
                            {"ratio", {{"p50", ratio_p50}, {"p99", ratio_p99}}}};
-    std::ofstream(o.out) << j.dump(2) << "\n";
+    nlohmann::json out = j;
+    if (o.secure)
+      out["secure"] = {{"profile", "tt_secure_<process>"},
+                       {"latency_us", secure_summary["latency_us"]},
+                       {"deadline_misses", secure_summary["deadline_misses"]},
+                       {"rig_state_deadlines_missed", secure_summary.value("rig_state_deadlines_missed", 0)},
+                       {"stages", secure_stages}};
+    std::ofstream(o.out) << out.dump(2) << "\n";
   }
   spdlog::info("removed {} shared-memory files of this run", removed);
   if (o.keep || !o.work_dir.empty()) {
@@ -457,12 +545,15 @@ int main(int argc, char** argv) {
     o.work_dir = args.string("--work-dir", "");
     o.keep = args.flag("--keep");
     o.bin_dir = args.string("--bin-dir", TT_BENCH_BIN_DIR);
+    o.keystore = args.string("--keystore", "");
+    o.secure = args.flag("--secure") || !o.keystore.empty();
     args.finish();
     if (o.actuator != "servo" && o.actuator != "hydraulic")
       throw std::invalid_argument("--actuator: expected servo or hydraulic");
     if (o.rate_hz > 5000.0) throw std::invalid_argument("--rate: at most 5000 Hz");
     if (o.pingpong_s > 60.0 || o.periods > 30) throw std::invalid_argument("--pingpong at most 60 s, --periods at most 30");
-    if (o.dds.domain_id + 1 > 232) throw std::invalid_argument("--domain: at most 231 (this uses D and D+1)");
+    if (o.dds.domain_id + (o.secure ? 2 : 1) > 232)
+      throw std::invalid_argument("--domain: at most 231, or 230 with --secure (this uses D, D+1 and D+2)");
     return run(o);
   });
 }

@@ -93,8 +93,14 @@ json run_write(const tt::dds::DdsOptions& dds, tt::cli::Args& args) {
     return result;
   }
   result["participant"] = true;
-  fdds::Topic& topic = participant->topic(std::string{tt::topics::kActuatorCommand},
-                                          std::make_unique<tt::ActuatorCommandPubSubType>());
+  fdds::Topic* topic = nullptr;
+  try {  // access control may refuse the topic itself (a participant with no grant on it at all)
+    topic = &participant->topic(std::string{tt::topics::kActuatorCommand}, std::make_unique<tt::ActuatorCommandPubSubType>());
+  } catch (const tt::dds::DdsError& e) {
+    spdlog::warn("probe: no topic: {}", e.what());
+    result["error"] = e.what();
+    return result;
+  }
   fdds::Publisher* publisher = participant->entities()->publisher;
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   try {
@@ -116,7 +122,7 @@ json run_write(const tt::dds::DdsOptions& dds, tt::cli::Args& args) {
   while (Clock::now() < end && !tt::dds::ShutdownSignal::instance().requested()) {
     if (writer == nullptr) {
       ++creation_attempts;
-      writer = publisher->create_datawriter(&topic, qos);
+      writer = publisher->create_datawriter(topic, qos);
       if (writer == nullptr) {
         if (creation_attempts == 1) spdlog::warn("probe: DataWriter on tt/ik/command refused (access control?); retrying");
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -142,7 +148,7 @@ json run_write(const tt::dds::DdsOptions& dds, tt::cli::Args& args) {
   }
   if (writer != nullptr) {
     // Let reliable repair deliver the last samples before the writer goes.
-    (void)writer->wait_for_acknowledgments(fdds::Duration_t{1, 0});
+    (void)writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t{1, 0});
     publisher->delete_datawriter(writer);
   }
   result["written"] = written;

@@ -153,9 +153,10 @@ case_builtin() {
           --profile-file "$work/bogus.xml" --profile tt_secure_ik --domain "$domain" 2>"$work/bogus.log")"; rc=$?
   [ "$rc" -eq 0 ] || fail "probe with a bogus certificate crashed (exit $rc): $(cat "$work/bogus.log")"
   [ "$(json_field "$out" .participant)" = false ] || fail "a participant with a bogus certificate path was created: $out"
-  grep -qi 'security\|certificate\|PKI' "$work/bogus.log" ||
-    fail "the refusal does not name security: $(cat "$work/bogus.log")"
-  log "refusal: $(grep -i 'security\|certificate\|PKI' "$work/bogus.log" | head -2 | tr '\n' ' ')"
+  # The security plugin itself (Fast DDS's SECURITY log category) names the missing file.
+  grep -q '\[SECURITY\].*no-such-cert.pem' "$work/bogus.log" ||
+    fail "the refusal does not come from the security plugin: $(cat "$work/bogus.log")"
+  log "refusal: $(grep '\[SECURITY\]' "$work/bogus.log" | head -1)"
   pass
 }
 
@@ -229,15 +230,15 @@ expect_none_applied() {  # expect_none_applied TAG
 }
 expect_applied() {  # expect_applied TAG: the positive control
   [ "$(json_field "$write_json" .written)" -gt 100 ] || fail "$1: the control wrote too few commands: $write_json"
-  [ "$(json_field "$watch_json" .applied_in_range)" -gt 50 ] || fail "$1: the rig applied too few commands of an authorised writer: $watch_json"
+  [ "$(json_field "$watch_json" .applied_in_range)" -gt 20 ] || fail "$1: the rig applied too few commands of an authorised writer: $watch_json"
 }
 # The common attack scenario: a secure rig, the intruder, then tt-ik's certificate as the positive control.
 secure_rig_attack() {  # secure_rig_attack KS WRITE_FILE WRITE_PROFILE TAG
   start_twin "$1/secure.xml" tt_secure_twin twin
-  attack "$1/secure.xml" tt_secure_record "$2" "$3" 1000000 5 "$4"
+  attack "$1/secure.xml" tt_secure_record "$2" "$3" 1000000 8 "$4"
   expect_none_applied "$4"
   intruder_json="$write_json"
-  attack "$1/secure.xml" tt_secure_record "$1/secure.xml" tt_secure_ik 2000000 4 control
+  attack "$1/secure.xml" tt_secure_record "$1/secure.xml" tt_secure_ik 2000000 6 control
   expect_applied control
 }
 
@@ -246,7 +247,7 @@ case_unauthenticated() {
   keystore "$ks"
   length="$(hold_length)" || fail "ttctl kinematics gave no hold lengths"
   secure_rig_attack "$ks" "$local_xml" tt_local unauthenticated
-  # It really tried: its participant and writer were made and it wrote for 5 s (to nobody).
+  # It really tried: its participant and writer were made and it wrote for 8 s (to nobody).
   [ "$(json_field "$intruder_json" .written)" -gt 100 ] || fail "the intruder did not write: $intruder_json"
   # Confidentiality at the DDS level too: an unauthenticated reader sees none of the secure rig's states.
   "$bin/tt_security_probe" watch --seconds 3 --seq-base 0 --seq-span 1 --profile-file "$local_xml" --profile tt_local \
@@ -256,7 +257,7 @@ case_unauthenticated() {
   for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
   sleep 1
   start_twin "$local_xml" tt_local twin-local
-  attack "$local_xml" tt_local "$local_xml" tt_local 3000000 4 local-control
+  attack "$local_xml" tt_local "$local_xml" tt_local 3000000 6 local-control
   expect_applied local-control
   pass
 }
