@@ -71,12 +71,20 @@ void hydraulic_actuators(const Model& model, const State& state, const CommandSa
     const double v_a = h.dead_volume + a_a * x;
     const double v_b = h.dead_volume + a_b * (stroke - x);
     // Critically lapped four-land valve: x > 0 connects A to supply and B to tank, x < 0 the reverse.
+    // Only the two lands of the open side pass oil (the closed ones' terms are exactly zero and are skipped:
+    // the orifice law is most of the right-hand side's cost).
     const double xv = state.spool[i];
-    const double open_p = std::max(xv, 0.0);
-    const double open_n = std::max(-xv, 0.0);
     const double dp0 = h.pressure_smoothing;
-    e.flow_a[i] = k_v * (open_p * orifice(h.supply_pressure - p_a, dp0) - open_n * orifice(p_a - h.tank_pressure, dp0));
-    e.flow_b[i] = k_v * (open_p * orifice(p_b - h.tank_pressure, dp0) - open_n * orifice(h.supply_pressure - p_b, dp0));
+    if (xv > 0.0) {
+      e.flow_a[i] = k_v * (xv * orifice(h.supply_pressure - p_a, dp0));
+      e.flow_b[i] = k_v * (xv * orifice(p_b - h.tank_pressure, dp0));
+    } else if (xv < 0.0) {
+      e.flow_a[i] = k_v * -(-xv * orifice(p_a - h.tank_pressure, dp0));
+      e.flow_b[i] = k_v * -(-xv * orifice(h.supply_pressure - p_b, dp0));
+    } else {
+      e.flow_a[i] = 0.0;
+      e.flow_b[i] = 0.0;
+    }
     e.pressure_a_rate[i] = h.bulk_modulus / v_a * (e.flow_a[i] - a_a * l_dot);
     e.pressure_b_rate[i] = h.bulk_modulus / v_b * (a_b * l_dot - e.flow_b[i]);
     // The servo controller's position loop with rate feed-forward, saturated at full opening.
