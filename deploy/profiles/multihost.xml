@@ -42,6 +42,8 @@
       <transport_descriptor>
         <transport_id>tt_udp_rig_network</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>10.231.0.10</address>
         </interfaceWhiteList>

@@ -7,6 +7,8 @@
 #      and after a reset the goal succeeds again;
 #   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
 #      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
+# The servers run from their rendered discovery-*.sh scripts, the rig and control hosts' processes from their
+# rendered deployment.json files through tt-launch, as an operator would start them.
 # Everything it makes (namespaces, links, processes, work folder) is removed on exit, also on failure.
 # All addresses live inside the namespaces; the caller's namespace gets no interface, route or address.
 # usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (not root, no ip netns)
@@ -69,7 +71,7 @@ cat > "$work/hosts.json" <<JSON
   "rig_backend": "twin",
   "discovery_servers": [
     {"name": "primary", "host": "ds", "address": "$net.1", "port": 11811},
-    {"name": "backup", "host": "ds", "address": "$net.2", "port": 11811}
+    {"name": "backup", "host": "ds", "address": "$net.2", "port": 11812}
   ],
   "hosts": [
     {"name": "ds", "addresses": ["$net.1", "$net.2"]},
@@ -95,21 +97,31 @@ start() {  # start NAME NS HOST CMD...: in the background, logged to $work/NAME.
   pids+=("$!")
 }
 export -f run_in; export work bin
-start_server() {  # start_server NAME PROFILE
-  setsid ip netns exec "$ns_ds" fast-discovery-server -x "$2@$work/hosts/ds/profile.xml" >"$work/ds-$1.log" 2>&1 &
+start_server() {  # start_server NAME: the rendered discovery-NAME.sh of the ds host, as an operator runs it
+  setsid ip netns exec "$ns_ds" "$work/hosts/ds/discovery-$1.sh" >"$work/ds-$1.log" 2>&1 &
   pids+=("$!")
   eval "ds_$1=$!"
+}
+server_running() {  # server_running NAME: it said so and is still alive (one that cannot bind its port exits)
+  local pid_var="ds_$1"
+  for _ in $(seq 50); do
+    grep -qs "Server is running" "$work/ds-$1.log" && kill -0 "${!pid_var}" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  return 1
 }
 ctl() { run_in "$ns_ctl" ctl "$@"; }
 
 t0=$(date +%s.%N)
 elapsed() { awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}'; }
 
-start_server primary tt_ds_primary
-start_server backup tt_ds_backup
+start_server primary
+start_server backup
+server_running primary || fail "the primary discovery server did not start: $(cat "$work/ds-primary.log")"
+server_running backup || fail "the backup discovery server did not start: $(cat "$work/ds-backup.log")"
+# Each host's processes through tt-launch and its rendered deployment, as on real hosts.
 start rig "$ns_rig" rig "$bin/tt-launch" "$work/hosts/rig/deployment.json"
-start ik "$ns_ctl" ctl tt-ik --mode dynamic
-start planner "$ns_ctl" ctl tt-planner
+start ctl "$ns_ctl" ctl "$bin/tt-launch" "$work/hosts/ctl/deployment.json"
 
 # --- 1. eq. 31 end to end ----------------------------------------------------------------------------------
 ctl ttctl rig state --timeout 20 >"$work/state0.json" || fail "the rig is not seen from the control host"
@@ -125,17 +137,23 @@ log "eq. 31 across hosts: $(jq -c '{e: [.trajectories[0] | .samples, .max_error_
 # In sim time the end of the mission's command stream trips the rig's command timeout: reset, then enable.
 ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset before the cut"
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable before the cut"
-ctl ttctl goal circle --height 0.5 --periods 200 --wait --timeout 10 >"$work/goal-cut.jsonl" 2>"$work/goal-cut.log" &
+# 20 periods outlast the cut (sim time stands still while the rig gets no command); 200 took the planner over
+# its 0.5 s rig timeout to parameterise on a loaded machine, so the goal aborted before the link was cut.
+ctl ttctl goal circle --height 0.5 --periods 20 --wait --timeout 10 >"$work/goal-cut.jsonl" 2>"$work/goal-cut.log" &
 goal_pid=$!
 for _ in $(seq 100); do grep -q '"executing"' "$work/goal-cut.jsonl" && break; sleep 0.1; done
 grep -q '"executing"' "$work/goal-cut.jsonl" || fail "the long goal never executed"
 sleep 0.5
+kill -0 "$goal_pid" 2>/dev/null || fail "the long goal ended before the cut: $(jq -c '{state, reason}' "$work/goal-cut.jsonl" | tail -1)"
 ip -n "$ns_ds" link set port-rig down
 log "rig link cut at $(elapsed) s"
 sleep 4   # > command timeout 0.2 s, planner rig timeout 0.5 s, deadlines 0.1 s, participant lease 3 s
 wait "$goal_pid"; goal_status=$?
 [ "$goal_status" -eq 5 ] || fail "the goal did not abort on the cut link (ttctl goal exit $goal_status)"
-log "planner aborted: $(grep -o '"reason":"[^"]*"' "$work/goal-cut.jsonl" | tail -1)"
+abort_reason="$(jq -r 'select(.state == "aborted") | .reason' "$work/goal-cut.jsonl" | tail -1)"
+# The abort must be the cut's (the rig went quiet), not an early one that happened to give the same exit code.
+grep -q "silent\|stalled" <<<"$abort_reason" || fail "the goal aborted, but not for the cut link: $abort_reason"
+log "planner aborted: $abort_reason"
 ip -n "$ns_ds" link set port-rig up
 log "rig link restored at $(elapsed) s"
 seen=0
@@ -158,20 +176,16 @@ ctl tt-mission --goals eq31 --periods 2 --max-error 0.05 --timeout 20 --out "$wo
 log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .samples, .max_error_m, .rms_error_m]' "$work/summary-after.json")"
 
 # --- 3. discovery server failover -------------------------------------------------------------------------
-# NOT YET WORKING (deploy/multihost/README.md, open points): a participant started after the primary server is
-# stopped does not discover the rig through the backup within 10 s. Run with TT_MULTIHOST_FAILOVER=1 to try it;
-# until it works this step does not decide the test, so the steps above keep guarding what does work.
-if [ "${TT_MULTIHOST_FAILOVER:-0}" = 1 ]; then
-  kill -TERM -- "-$ds_primary"; wait "$ds_primary" 2>/dev/null
-  log "primary discovery server stopped at $(elapsed) s"
-  ctl ttctl rig state --timeout 10 >"$work/state-backup.json" || fail "a new participant does not discover the rig through the backup"
-  log "a participant started after the primary's loss discovered the rig (backup)"
-  kill -TERM -- "-$ds_backup"; wait "$ds_backup" 2>/dev/null
-  ctl ttctl rig state --timeout 4 >/dev/null 2>&1 && fail "discovered the rig with no discovery server running: discovery is not the servers'"
-  log "with no server, a new participant discovers nothing (as expected)"
-else
-  log "discovery server failover step skipped (not yet working; TT_MULTIHOST_FAILOVER=1 runs it)"
-fi
+# Every client registered with both servers; with the primary gone, a participant that starts afterwards
+# (here a fresh ttctl) learns the rig from the backup alone.
+kill -TERM -- "-$ds_primary"; wait "$ds_primary" 2>/dev/null
+log "primary discovery server stopped at $(elapsed) s"
+t_fo=$(date +%s.%N)
+ctl ttctl rig state --timeout 10 >"$work/state-backup.json" || fail "a new participant does not discover the rig through the backup"
+log "a participant started after the primary's loss discovered the rig through the backup in $(awk -v a="$t_fo" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
+kill -TERM -- "-$ds_backup"; wait "$ds_backup" 2>/dev/null
+ctl ttctl rig state --timeout 4 >/dev/null 2>&1 && fail "discovered the rig with no discovery server running: discovery is not the servers'"
+log "with no server, a new participant discovers nothing (as expected)"
 
 ip link show | grep -q "$tag\|port-rig\|port-ctl" && fail "a link of ours appeared in the caller's namespace"
 status_on_exit=0
