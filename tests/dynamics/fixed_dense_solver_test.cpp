@@ -39,14 +39,10 @@ TEST(FixedDenseSolver, SolvesTheHydraulicSizeLikeEigen) {
   for (unsigned seed = 1; seed <= 20; ++seed) expect_solves_like_eigen<22>(seed, 1.0);
 }
 
-TEST(FixedDenseSolver, SolvesTheRigidBodySizeLikeEigen) {
-  for (unsigned seed = 1; seed <= 20; ++seed) expect_solves_like_eigen<13>(seed, 0.5);
-}
-
 TEST(FixedDenseSolver, ReportsTheColumnOfAnExactlySingularMatrix) {
-  Eigen::Matrix<double, 13, 13> a = Eigen::Matrix<double, 13, 13>::Identity();
+  Eigen::Matrix<double, 22, 22> a = Eigen::Matrix<double, 22, 22>::Identity();
   a.col(4).setZero();  // no pivot in column 4 (0-based): SUNDIALS' convention returns k + 1
-  FixedLu<13> lu;
+  FixedLu<22> lu;
   EXPECT_EQ(lu.factor(a.data()), 5);
 }
 

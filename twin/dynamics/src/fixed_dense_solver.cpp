@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <new>
+#include <type_traits>
 #include <utility>
+#include <Eigen/LU>
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -85,14 +87,46 @@ void FixedLu<N>::solve(double* b) const {
   for (int k = 0; k < N; ++k) b[k] = x[k];
 }
 
-template struct FixedLu<13>;
 template struct FixedLu<22>;
 
 namespace {
 
+// The 13-state systems (rigid and servo actuators) keep Eigen's PartialPivLU, the solver their results were
+// computed with when the checked-in recordings were made (tests/record/data, compared to 1e-7 relative): a
+// different LU rounds differently, CVODE then picks other steps, and the states move at the tolerance level.
+// Those models run at 250x real time and more; the 22-state hydraulic system is the one that needs FixedLu.
+template <int N>
+struct EigenLu {
+  Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu{};
+
+  int factor(const double* a) {
+    lu.compute(Eigen::Map<const Eigen::Matrix<double, N, N>>(a));
+    const auto& factors = lu.matrixLU();
+    for (int i = 0; i < N; ++i)
+      if (factors(i, i) == 0.0) return i + 1;
+    return 0;
+  }
+  void solve(const double* b, double* x) const {
+    Eigen::Map<Eigen::Matrix<double, N, 1>> out(x);
+    out = lu.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(b));
+  }
+};
+
+template <int N>
+struct Fixed {
+  FixedLu<N> lu{};
+
+  int factor(const double* a) { return lu.factor(a); }
+  void solve(const double* b, double* x) const {
+    if (x != b)
+      for (int i = 0; i < N; ++i) x[i] = b[i];
+    lu.solve(x);
+  }
+};
+
 template <int N>
 struct Content {
-  FixedLu<N> factors{};
+  std::conditional_t<N == 22, Fixed<N>, EigenLu<N>> factors{};
   sunindextype last_flag{0};
 };
 
@@ -109,7 +143,7 @@ template <int N>
 int setup(SUNLinearSolver s, SUNMatrix a) {
   if (SUNDenseMatrix_Rows(a) != N || SUNDenseMatrix_Columns(a) != N) return SUNLS_ILL_INPUT;
   Content<N>* c = content<N>(s);
-  // SUNDenseMatrix stores columns contiguously, as FixedLu expects.
+  // SUNDenseMatrix stores columns contiguously (column-major, as both factorisations expect).
   c->last_flag = c->factors.factor(SUNDenseMatrix_Data(a));
   // Singular: recoverable, CVODE retries with another step size.
   return c->last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
@@ -117,11 +151,7 @@ int setup(SUNLinearSolver s, SUNMatrix a) {
 
 template <int N>
 int solve(SUNLinearSolver s, SUNMatrix /*a*/, N_Vector x, N_Vector b, double /*tol*/) {
-  double* xd = N_VGetArrayPointer(x);
-  const double* bd = N_VGetArrayPointer(b);
-  if (xd != bd)
-    for (int i = 0; i < N; ++i) xd[i] = bd[i];
-  content<N>(s)->factors.solve(xd);
+  content<N>(s)->factors.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
   return SUNLS_SUCCESS;
 }
 

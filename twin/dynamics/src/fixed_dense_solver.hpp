@@ -1,9 +1,10 @@
 #pragma once
-// A direct dense linear solver for CVODE's Newton systems (I - gamma J) x = b: LU with partial pivoting of the
-// fixed sizes of our state vectors (13 and 22), with the sizes known at compile time so the loops unroll and
-// vectorise. SUNDIALS' own dense solver (built at -O0 on Debian 12) and Eigen's PartialPivLU (which runs its
-// dynamic-size blocked kernels even for a fixed-size matrix) cost three to four times as much at these sizes
-// (callgrind, twin/dynamics/README.md "Integration"). Private to tt_dynamics.
+// A direct dense linear solver for CVODE's Newton systems (I - gamma J) x = b at the fixed sizes of our state
+// vectors: for the hydraulic model's 22 states an LU with partial pivoting whose loop bounds are compile-time
+// constants, so they unroll and vectorise. SUNDIALS' own dense solver (built at -O0 on Debian 12) and Eigen's
+// PartialPivLU (which runs its dynamic-size blocked kernels even for a fixed-size matrix) cost two to three times
+// as much at that size (callgrind, twin/dynamics/README.md "Integration"). The 13-state models keep Eigen's
+// PartialPivLU (fixed_dense_solver.cpp says why). Private to tt_dynamics.
 
 #include <array>
 #include <sundials/sundials_context.h>
@@ -24,7 +25,6 @@ struct FixedLu {
   void solve(double* b) const;
 };
 
-extern template struct FixedLu<13>;
 extern template struct FixedLu<22>;
 
 /// A solver for n x n SUNDenseMatrix systems, or nullptr when n is not one of the supported sizes.
