@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <fastdds/dds/log/Log.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -18,10 +19,14 @@ class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
 
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     using Log = eprosima::fastdds::dds::Log;
-    const auto level = entry.kind == Log::Kind::Error     ? spdlog::level::err
-                       : entry.kind == Log::Kind::Warning ? spdlog::level::warn
-                                                          : spdlog::level::debug;
+    auto level = entry.kind == Log::Kind::Error     ? spdlog::level::err
+                 : entry.kind == Log::Kind::Warning ? spdlog::level::warn
+                                                    : spdlog::level::debug;
     const char* category = entry.context.category != nullptr ? entry.context.category : "";
+    // With DDS Security (the secure profile), Fast DDS 2.9 warns "No key material yet" for every protected
+    // submessage it receives while one of its writers has no matched reader yet (tt/health usually has none):
+    // hundreds a second, and no fault. Kept at debug level.
+    if (entry.message == "No key material yet" && std::string_view{category} == "SECURITY_CRYPTO") level = spdlog::level::debug;
     logger_->log(level, "fastdds [{}] {}", category, entry.message);
   }
 
