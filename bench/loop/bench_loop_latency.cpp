@@ -233,6 +233,13 @@ class StageObserver {
     });
   }
 
+  /// Waits until the planner's setpoints, tt-ik's commands and the twin's states all reach this observer,
+  /// i.e. discovery (and with the secure profile authentication and key exchange) is done; false on timeout.
+  bool wait_for_loop(std::chrono::milliseconds timeout) const {
+    return setpoints_.wait_for_writers(1, timeout) && commands_.wait_for_writers(1, timeout) &&
+           states_.wait_for_writers(1, timeout);
+  }
+
   /// One line per command: its seq, and the source timestamps of its setpoint, itself and the state that
   /// acknowledged it (0: superseded by a later command before the twin's tick).
   void write_csv(const fs::path& path) const {
@@ -323,6 +330,12 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
                                                      "--start", "0,0,0.5"}));
   services.emplace_back("tt-ik", start("tt-ik", {"--time-base", "wall", "--mode", "dynamic"}));
   services.emplace_back("tt-planner", start("tt-planner", {"--time-base", "wall", "--rate", rate}));
+  // tt-mission starts only when the loop is connected: with the secure profile authentication and key
+  // exchange take a second or two, and a goal started before tt-ik has the RigDescription is rejected by it and
+  // then joined mid-way (a step that faults the twin). Then 1 s more, for the pairs this observer cannot see
+  // (tt-ik <- the twin's RigDescription). The same for both profiles.
+  if (!observer.wait_for_loop(20s)) throw std::runtime_error("the loop's processes did not connect within 20 s (see " + dir.string() + ")");
+  std::this_thread::sleep_for(1s);
   char period[32];
   // A healthy loop answers within two periods: tt-ik's hop in one, and the twin acknowledges the command at
   // its next tick, up to one more. tt-mission counts a state later than that as a deadline miss.

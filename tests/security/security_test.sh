@@ -3,7 +3,7 @@
 #   keystore         make-keystore.sh: signatures verify, keys 0600, a second run keeps every key, the matrix
 #                    gives tt/ik/command to tt-ik alone and tt/rig/state to the rig alone, bad arguments exit 2
 #   builtin          the security plugins are in this Fast DDS: a bogus certificate path stops the participant
-#   loop             tt-launch runs the eq. 31 goal (1 period, sim time) end to end with the secure profile
+#   loop             tt-launch runs the eq. 31 goal (2 periods, sim time) end to end with the secure profile
 #   unauthenticated  a participant without a certificate (the local profile) writes commands: the rig applies 0
 #   foreign_ca       one with a certificate and permissions of another CA (same names, full grants): 0
 #   unpermitted      one with a valid certificate whose permissions do not grant tt/ik/command: 0
@@ -161,13 +161,13 @@ case_builtin() {
 }
 
 # ----------------------------------------------------------------------------------------------------------
-# deployment PROFILE_FILE SECURE(true/false) OUT: the committed main-job-secure.json, this domain, 1 period of eq. 31
+# deployment PROFILE_FILE SECURE(true/false) OUT: the committed main-job-secure.json, this domain, 2 periods of eq. 31 (scored over the second)
 deployment() {
   local profile_file="$1" secure="$2" out="$3"
   jq --arg pf "$profile_file" --argjson domain "$domain" --arg mech "$src/deploy/mechanism/paper_rig.json" \
      --arg summary "$work/summary-$secure.json" --argjson secure "$secure" '
       .profile_file = $pf | .domain_id = $domain | .mechanism = $mech
-      | (.processes[] | select(.name == "mission") | .args) = ["--goals", "eq31", "--periods", "1", "--out", $summary]
+      | (.processes[] | select(.name == "mission") | .args) = ["--goals", "eq31", "--periods", "2", "--out", $summary]
       | if $secure then . else (.profile = "tt_local" | del(.rig.processes[].env) | del(.processes[].env)) end' \
      "$src/deploy/deployments/main-job-secure.json" >"$out" || fail "could not write $out"
 }

@@ -64,6 +64,29 @@ def datagrams(path):
             yield ip[ihl + 8:]
 
 
+SUBMESSAGE_NAMES = {0x01: "PAD", 0x06: "ACKNACK", 0x07: "HEARTBEAT", 0x08: "GAP", 0x09: "INFO_TS", 0x0c: "INFO_SRC",
+                    0x0e: "INFO_DST", 0x12: "NACK_FRAG", 0x13: "HEARTBEAT_FRAG", 0x15: "DATA", 0x16: "DATA_FRAG",
+                    0x30: "SEC_BODY", 0x31: "SEC_PREFIX", 0x32: "SEC_POSTFIX", 0x33: "SRTPS_PREFIX",
+                    0x34: "SRTPS_POSTFIX"}
+
+
+def submessages(payload):
+    """The submessage kinds of an RTPS message, DATA with its writer entity id (for the summary of 'other')."""
+    kinds, offset = [], 20
+    while offset + 4 <= len(payload):
+        sub_id, flags = payload[offset], payload[offset + 1]
+        length = struct.unpack(("<" if flags & 0x01 else ">") + "H", payload[offset + 2:offset + 4])[0]
+        name = SUBMESSAGE_NAMES.get(sub_id, hex(sub_id))
+        if sub_id in (DATA, DATA_FRAG) and offset + 16 <= len(payload):
+            name += "(" + payload[offset + 12:offset + 16].hex() + ")"
+        if name not in ("INFO_TS", "INFO_DST", "PAD"):
+            kinds.append(name)
+        if length == 0:
+            break
+        offset += 4 + length
+    return "+".join(kinds)
+
+
 def classify(payload):
     """'srtps', 'public', 'other' or None (not RTPS)."""
     if len(payload) < 20 or payload[:4] != b"RTPS":
@@ -95,19 +118,24 @@ def main():
     if not args.needle:
         parser.error("give at least one --needle")
     counts = {"srtps": 0, "public": 0, "other": 0, "not_rtps": 0}
+    other_kinds = {}
     found = {n: {"srtps": 0, "public": 0, "other": 0, "not_rtps": 0} for n in args.needle}
     encoded = {n: n.encode() for n in args.needle}
     try:
         for payload in datagrams(args.pcap):
             kind = classify(payload) or "not_rtps"
             counts[kind] += 1
+            if kind == "other":
+                k = submessages(payload)
+                other_kinds[k] = other_kinds.get(k, 0) + 1
             for n, raw in encoded.items():
                 if raw in payload:
                     found[n][kind] += 1
     except (OSError, ValueError) as e:
         print(f"wire_check: {e}", file=sys.stderr)
         return 2
-    print(json.dumps({"datagrams": counts, "needles": found}))
+    top = dict(sorted(other_kinds.items(), key=lambda kv: -kv[1])[:8])
+    print(json.dumps({"datagrams": counts, "needles": found, "other_kinds": top}))
     return 0
 
 
