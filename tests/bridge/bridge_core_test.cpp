@@ -400,3 +400,31 @@ TEST(BridgeCore, ALateCommandIsExtrapolatedFromTheInstantItIsFor) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(target_of(*out.write, i), expected, 1.5e-6) << "late " << late_ns << " ns";
   }
 }
+
+TEST(BridgeCore, ALateStreamIsExtrapolatedAlongItsParabolaForAWhileThenItsTangent) {
+  // Two commands 2 ms apart on l(t) = 0.85 + 0.5 a t^2 with a = 10 m/s^2 (rates 0 and 0.02 m/s), the second
+  // stamped t1 = 2 ms. Extrapolated 30 ms on: the parabola's own value (a kAccelerationHold of 50 ms covers
+  // it), not the tangent's (4.5 mm short); 100 ms on: the parabola for 50 ms, then that tangent.
+  const double a = 10.0;
+  const double t1 = 0.002;
+  auto l_path = [&](double t) { return 0.85 + 0.5 * a * t * t; };
+  for (const auto& [ahead_ms, expected] : std::vector<std::pair<int, double>>{
+           {30, l_path(t1 + 0.030)},
+           {100, l_path(t1 + 0.050) + a * (t1 + 0.050) * 0.050}}) {
+    BridgeCore core(BridgeConfig{});
+    std::int64_t t = 0;
+    std::uint16_t hb = 0;
+    run(core, t, hb, 10 * kMs);
+    ASSERT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+    tt::ActuatorCommand c0 = command(1, l_path(0.0), 0.0);
+    c0.header().stamp_ns(1'000 * kMs);
+    tt::ActuatorCommand c1 = command(2, l_path(t1), a * t1);
+    c1.header().stamp_ns(1'000 * kMs + 2 * kMs);
+    ASSERT_TRUE(core.on_command(c0, t));
+    ASSERT_TRUE(core.on_command(c1, t));
+    t += ahead_ms * kMs;
+    const auto out = core.cycle(t, t, status_at_rest(++hb, 1));
+    ASSERT_TRUE(out.write);
+    EXPECT_NEAR(target_of(*out.write, 0), expected, 1.5e-6) << ahead_ms << " ms on";
+  }
+}

@@ -304,7 +304,9 @@ TEST(BridgeProcess, LateRepliesShowInTheStateStampsAndFaultPastTheRoundTripBound
     (void)peer.wait_for(
         [&](const tt::RigState& s) {
           age_ms.push_back(1e-6 * static_cast<double>(tt::dds::wall_now_ns() - s.header().stamp_ns()));
-          if (previous_stamp != 0) period_ms.push_back(1e-6 * static_cast<double>(s.header().stamp_ns() - previous_stamp));
+          // (A repeated measurement keeps its stamp: periods between distinct ones.)
+          if (previous_stamp != 0 && s.header().stamp_ns() != previous_stamp)
+            period_ms.push_back(1e-6 * static_cast<double>(s.header().stamp_ns() - previous_stamp));
           previous_stamp = s.header().stamp_ns();
           EXPECT_NE(s.mode(), tt::RIG_MODE_FAULT) << s.fault_text();
           return false;

@@ -46,7 +46,8 @@ inline bool wait_for_log(const ChildProcess& p, const std::string& text, std::ch
 }
 
 inline std::unique_ptr<ChildProcess> start_emulator(const std::string& name, int port, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args{TT_RIG_EMULATOR, "--port", std::to_string(port)};
+  // Real-time priority, as deploy/deployments/bridge.json runs it (a servo controller has its own CPU).
+  std::vector<std::string> args{TT_RIG_EMULATOR, "--port", std::to_string(port), "--realtime", "20"};
   args.insert(args.end(), extra.begin(), extra.end());
   auto p = std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_path(name));
   if (!wait_for_log(*p, "listening 127.0.0.1:", 10s)) throw std::runtime_error("emulator did not listen: " + p->output());
@@ -58,7 +59,8 @@ inline std::unique_ptr<ChildProcess> start_bridge(const std::string& name, int d
                                                   const std::string& heartbeat_timeout = "0.25") {
   // The emulator shares a loaded test host: 0.25 s of heartbeat, as deploy/deployments/bridge.json allows.
   std::vector<std::string> args{TT_BRIDGE, "--controller", "127.0.0.1:" + std::to_string(port), "--domain",
-                                std::to_string(domain), "--profile-file", TT_LOCAL_PROFILE, "--heartbeat-timeout", heartbeat_timeout};
+                                std::to_string(domain), "--profile-file", TT_LOCAL_PROFILE, "--heartbeat-timeout", heartbeat_timeout,
+                                "--realtime", "10"};
   args.insert(args.end(), extra.begin(), extra.end());
   return std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_path(name));
 }

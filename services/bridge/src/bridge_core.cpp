@@ -46,6 +46,17 @@ void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::
 
 bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns) {
   if (!lifecycle_.enabled() || !connected_) return false;
+  // The path's acceleration from the rates of this command and the one before (by their stamps), so that a
+  // stream that comes late is extrapolated along a parabola rather than a tangent: over a 50 ms gap on eq. 31
+  // (~10 m/s^2 along the stroke) the tangent is 12 mm off, the parabola ~1 mm.
+  acceleration_ = Vec3::Zero();
+  if (command_) {
+    const double dt = seconds(command.header().stamp_ns() - command_->header().stamp_ns());
+    if (command.header().stamp_ns() != 0 && dt > 0.0 && dt <= kAccelerationGapMax) {
+      acceleration_ = (to_vec(command.length_rate_commanded()) - to_vec(command_->length_rate_commanded())) / dt;
+      if (!acceleration_.allFinite()) acceleration_ = Vec3::Zero();
+    }
+  }
   command_ = command;
   command_steady_ns_ = steady_ns;
   command_for_steady_ns_ = steady_ns - (late_ns >= 0 && late_ns <= kLateMax ? late_ns : 0);
@@ -62,6 +73,7 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
       if (refused.empty() && !was) {
         command_since_enable_ = false;
         command_.reset();
+        acceleration_ = Vec3::Zero();
         enable_hold_length_ = to_vec(last_state_.length_measured());
       }
       return refused;
@@ -172,6 +184,8 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     // (Re)connected: the supervision clocks start now, so old silence is not held against the controller.
     heartbeat_previous_ = st.heartbeat;
     heartbeat_changed_ns_ = steady_ns;
+    measurement_stamp_ns_ = stamp_ns;
+    measurement_stamp_valid_ = true;
     for (int i = 0; i < 3; ++i) {
       length_counts_previous_[static_cast<std::size_t>(i)] =
           static_cast<std::int32_t>(std::lround(st.axis[static_cast<std::size_t>(i)].length / mm::kLengthPerCount));
@@ -200,10 +214,14 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
     force[i] = a.pressure_a * config_.hydraulic.area_a() - a.pressure_b * config_.hydraulic.area_b();
   }
 
-  // Supervision of the controller.
-  if (st.heartbeat != heartbeat_previous_) {
+  // Supervision of the controller. A status whose heartbeat has not moved since the last read is a repeat of
+  // a measurement already taken (a controller cycle running late): it keeps the stamp of the first read that
+  // saw it, so nothing downstream takes an old measurement for a new one.
+  if (st.heartbeat != heartbeat_previous_ || !measurement_stamp_valid_) {
     heartbeat_previous_ = st.heartbeat;
     heartbeat_changed_ns_ = steady_ns;
+    measurement_stamp_ns_ = stamp_ns;
+    measurement_stamp_valid_ = true;
   } else if (seconds(steady_ns - heartbeat_changed_ns_) > config_.heartbeat_timeout) {
     raise(tt::RIG_FAULT_CONTROLLER, "heartbeat", fmt::format("servo controller heartbeat stale for more than {} s",
                                                 config_.heartbeat_timeout));
@@ -240,7 +258,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   }
 
   tt::RigState s;
-  s.header().stamp_ns(stamp_ns);
+  s.header().stamp_ns(measurement_stamp_ns_);
   s.length_measured({length[0], length[1], length[2]});
   s.length_rate_measured({velocity[0], velocity[1], velocity[2]});
   s.force_measured({force[0], force[1], force[2]});
@@ -262,10 +280,13 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   bool target_finite = true;
   if (lifecycle_.enabled() && command_since_enable_ && command_) {
     const double age = seconds(steady_ns - command_for_steady_ns_);
-    const rig::SafeCommand safe =
-        rig::make_safe(config_.mechanism.actuator,
-                       to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age,
-                       to_vec(command_->length_rate_commanded()));
+    // Second order for the first kAccelerationHold of the extrapolation, then along the tangent it reached: a
+    // parabola held for long would run off faster than the stream could have meant.
+    const double accelerated = std::clamp(age, 0.0, kAccelerationHold);
+    const Vec3 rate_now = to_vec(command_->length_rate_commanded()) + acceleration_ * accelerated;
+    const Vec3 length_now = to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age +
+                            acceleration_ * (accelerated * (age - 0.5 * accelerated));
+    const rig::SafeCommand safe = rig::make_safe(config_.mechanism.actuator, length_now, rate_now);
     const Vec3 ff = to_vec(command_->force_feedforward());
     if (!safe.finite || !ff.allFinite()) {
       target_finite = false;

@@ -84,6 +84,10 @@ class BridgeCore {
   /// one is a clock mismatch or no stamp, not a delay). Refused (ignored) unless ENABLED; returns false then.
   bool on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns = 0);
   static constexpr std::int64_t kLateMax = 100'000'000;  ///< [ns]
+  /// Two commands further apart than this (by stamp) give no acceleration estimate [s].
+  static constexpr double kAccelerationGapMax = 0.05;
+  /// How long the extrapolation of a late stream follows the estimated acceleration [s].
+  static constexpr double kAccelerationHold = 0.05;
   /// A lifecycle request from tt/rig/control; returns a refusal message or "".
   std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
 
@@ -91,7 +95,8 @@ class BridgeCore {
   /// controller status, or nullopt with `error` when the controller could not be read (connection lost or
   /// a register value rejected).
   /// `read_round_trip_s` is how long the read of `status` took (request sent to reply decoded) [s]; 0 when
-  /// unknown. The state's stamp is `stamp_ns`: the caller passes the instant of the measurement.
+  /// unknown. The state's stamp is `stamp_ns`, the instant of the measurement, unless the controller's
+  /// heartbeat has not moved since the last read: a repeated measurement keeps its first stamp.
   [[nodiscard]] CycleOutput cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
                                   const modbus_map::Result<modbus_map::ControllerStatus>& status,
                                   double read_round_trip_s = 0.0);
@@ -136,6 +141,7 @@ class BridgeCore {
   std::optional<tt::ActuatorCommand> command_{};
   std::int64_t command_steady_ns_{0};      ///< when the latest command arrived (the timeout counts from here)
   std::int64_t command_for_steady_ns_{0};  ///< the instant it is for, on the steady clock
+  Vec3 acceleration_{Vec3::Zero()};         ///< d(rate)/dt between the latest two commands [m/s^2]
   bool command_since_enable_{false};
   std::uint64_t last_command_seq_{0};
   bool clamped_{false};
@@ -146,6 +152,8 @@ class BridgeCore {
   // controller supervision
   std::uint16_t heartbeat_previous_{0};
   std::int64_t heartbeat_changed_ns_{0};
+  std::int64_t measurement_stamp_ns_{0};  ///< stamp of the first read that saw the current heartbeat
+  bool measurement_stamp_valid_{false};
   std::array<std::int32_t, 3> length_counts_previous_{};
   std::array<std::int64_t, 3> length_changed_ns_{};
   std::int64_t force_mismatch_since_ns_{-1};

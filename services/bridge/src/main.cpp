@@ -3,6 +3,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/logger.h>
 
 #include "bridge_node.hpp"
 #include "tt/cli/args.hpp"
@@ -37,7 +42,20 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --misses N              consecutive read timeouts tolerated (cycle skipped) before the link counts as lost
                           (default 2)
   --time-base wall|sim    stamps (default: $TT_TIME_BASE, else wall); the bridge runs in wall time
+  --realtime PRIO         run under SCHED_FIFO at PRIO (1..99), as on a rig computer (systemd's
+                          CPUSchedulingPolicy=fifo); needs root or CAP_SYS_NICE (refused: a warning)
 )";
+
+/// SCHED_FIFO for the calling thread, inherited by every thread created after it (the cycle and DDS's). A
+/// refusal is not fatal: the bridge still works, only its cycle may be starved on a loaded host.
+void set_realtime(int priority, spdlog::logger& log) {
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
+    log.warn("--realtime {}: SCHED_FIFO refused ({}); running at normal priority", priority, std::strerror(err));
+  else
+    log.info("under SCHED_FIFO priority {}", priority);
+}
 
 }  // namespace
 
@@ -88,8 +106,12 @@ int main(int argc, char** argv) {
     options.misses_allowed = static_cast<int>(misses);
     const char* env_base = std::getenv("TT_TIME_BASE");
     const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    const double realtime = args.number("--realtime", 0);
+    if (realtime != 0 && (realtime < 1 || realtime > 99 || realtime != static_cast<int>(realtime)))
+      throw std::invalid_argument("--realtime: must be an integer priority in 1..99");
     args.finish();
 
+    if (realtime != 0) set_realtime(static_cast<int>(realtime), *ctx.log);
     tt::dds::Node node{{.name = "tt-bridge", .dds = ctx.dds, .time_base = base}};
     tt::bridge::BridgeNode bridge(node, options);
     node.run();

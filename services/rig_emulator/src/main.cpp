@@ -3,9 +3,14 @@
 // real time.
 
 #include <atomic>
+#include <cstring>
+#include <pthread.h>
+#include <sched.h>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+
+#include <spdlog/logger.h>
 
 #include "controller.hpp"
 #include "server.hpp"
@@ -33,7 +38,21 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
                         refuse@T[+D]  drop@T  latency:MS@T[+D]  freeze:AXIS@T  stick:AXIS@T
                         break:SPRING@T  hang@T  corrupt:AXIS@T   (T, D: seconds since start; AXIS, SPRING: 0..2)
   --faults FILE       faults from a file, one SPEC per line, '#' comments
+  --realtime PRIO     run the controller cycle and the Modbus server under SCHED_FIFO at PRIO (1..99), as a
+                      real servo controller's firmware runs on its own CPU; needs root or CAP_SYS_NICE (refused:
+                      a warning, and the emulator runs at normal priority)
 )";
+
+/// SCHED_FIFO for the calling thread, inherited by the threads it creates. A refusal is not fatal: the
+/// emulator still works, only its timing suffers on a loaded host, which the warning says.
+void set_realtime(int priority, spdlog::logger& log) {
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
+    log.warn("--realtime {}: SCHED_FIFO refused ({}); running at normal priority", priority, std::strerror(err));
+  else
+    log.info("controller cycle and Modbus server under SCHED_FIFO priority {}", priority);
+}
 
 tt::Vec3 parse_vec3(const std::string& name, const std::string& text) {
   std::istringstream in(text);
@@ -75,8 +94,12 @@ int main(int argc, char** argv) {
     while (const auto spec = args.value("--fault")) server.faults.push_back(tt::rig_emulator::parse_fault(*spec));
     while (const auto file = args.value("--faults"))
       for (auto& f : tt::rig_emulator::load_faults(*file)) server.faults.push_back(std::move(f));
+    const double realtime = args.number("--realtime", 0);
+    if (realtime != 0 && (realtime < 1 || realtime > 99 || realtime != static_cast<int>(realtime)))
+      throw std::invalid_argument("--realtime: must be an integer priority in 1..99");
     args.finish();
 
+    if (realtime != 0) set_realtime(static_cast<int>(realtime), *ctx.log);
     tt::rig_emulator::Controller emulated(controller);
     for (const auto& f : server.faults) ctx.log->info("scheduled fault: {}", f.text);
     std::atomic<bool> stop{false};
