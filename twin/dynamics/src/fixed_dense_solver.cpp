@@ -17,7 +17,7 @@ namespace {
 // cost three times as much). `lu` is column-major N x N.
 
 template <int N, int K>
-int factor_step(double* lu, int* pivot) {
+int factor_step(double* lu, int* pivot, double* inverse_diagonal) {
   if constexpr (K == N) {
     return 0;
   } else {
@@ -35,6 +35,7 @@ int factor_step(double* lu, int* pivot) {
     if (p != K)
       for (int j = 0; j < N; ++j) std::swap(lu[j * N + p], lu[j * N + K]);
     const double inverse = 1.0 / column_k[K];
+    inverse_diagonal[K] = inverse;
     for (int i = K + 1; i < N; ++i) column_k[i] *= inverse;
     for (int j = K + 1; j < N; ++j) {
       double* column_j = lu + j * N;
@@ -42,7 +43,7 @@ int factor_step(double* lu, int* pivot) {
       if (u_kj != 0.0)
         for (int i = K + 1; i < N; ++i) column_j[i] -= column_k[i] * u_kj;
     }
-    return factor_step<N, K + 1>(lu, pivot);
+    return factor_step<N, K + 1>(lu, pivot, inverse_diagonal);
   }
 }
 
@@ -55,13 +56,15 @@ void forward_step(const double* lu, double* b) {  // L y = P b, L unit lower
   }
 }
 
+// U x = y, K from N - 1 down to 0. The diagonal's reciprocals from the factorisation: a division on this
+// dependency chain would cost its full latency 22 times per solve.
 template <int N, int K>
-void backward_step(const double* lu, double* b) {  // U x = y, K from N - 1 down to 0
+void backward_step(const double* lu, const double* inverse_diagonal, double* b) {
   if constexpr (K >= 0) {
-    b[K] /= lu[K * N + K];
+    b[K] *= inverse_diagonal[K];
     const double b_k = b[K];
     for (int i = 0; i < K; ++i) b[i] -= lu[K * N + i] * b_k;
-    backward_step<N, K - 1>(lu, b);
+    backward_step<N, K - 1>(lu, inverse_diagonal, b);
   }
 }
 
@@ -71,7 +74,7 @@ template <int N>
 int FixedLu<N>::factor(const double* a) {
   std::array<double, N * N> work{};  // a local: provably not aliased by `a`
   for (int k = 0; k < N * N; ++k) work[k] = a[k];
-  const int flag = factor_step<N, 0>(work.data(), pivot.data());
+  const int flag = factor_step<N, 0>(work.data(), pivot.data(), inverse_diagonal.data());
   lu = work;
   return flag;
 }
@@ -83,7 +86,7 @@ void FixedLu<N>::solve(double* b) const {
   for (int k = 0; k < N; ++k)
     if (pivot[k] != k) std::swap(x[k], x[pivot[k]]);
   forward_step<N, 0>(lu.data(), x.data());
-  backward_step<N, N - 1>(lu.data(), x.data());
+  backward_step<N, N - 1>(lu.data(), inverse_diagonal.data(), x.data());
   for (int k = 0; k < N; ++k) b[k] = x[k];
 }
 

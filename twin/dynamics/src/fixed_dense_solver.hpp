@@ -13,11 +13,13 @@
 namespace tt::dynamics::detail {
 
 /// LU factors of an N x N column-major matrix, P A = L U, the algorithm of SUNDIALS' denseGETRF/denseGETRS
-/// (right-looking, row interchanges over all columns, unit lower L stored below the diagonal).
+/// (right-looking, row interchanges over all columns, unit lower L stored below the diagonal), except that the
+/// back substitution multiplies by the diagonal's reciprocals instead of dividing.
 template <int N>
 struct FixedLu {
   std::array<double, N * N> lu{};  ///< column-major, L below the diagonal, U on and above
   std::array<int, N> pivot{};      ///< row interchanged with row k at step k
+  std::array<double, N> inverse_diagonal{};  ///< 1 / U_kk
 
   /// Factors `a` (column-major). Returns 0, or k + 1 when the pivot of column k is exactly zero (singular).
   int factor(const double* a);

@@ -244,7 +244,20 @@ struct Simulator::Impl {
     y = abstol = nullptr;
   }
 
-  [[nodiscard]] CommandSample command_at(double t) const { return commands.at(t, piece_probe); }
+  // CVODE evaluates at one t several times (the Newton iterations, the 22 columns of a difference-quotient
+  // Jacobian, the root function): the command there, a path through the IK with its trigonometry, is computed
+  // once. The cache is keyed by t and the piece, and dropped when the schedule is replaced.
+  [[nodiscard]] CommandSample command_at(double t) const {
+    if (!(t == cached_command_t && piece_probe == cached_command_probe)) {
+      cached_command = commands.at(t, piece_probe);
+      cached_command_t = t;
+      cached_command_probe = piece_probe;
+    }
+    return cached_command;
+  }
+  mutable CommandSample cached_command{};
+  mutable double cached_command_t{std::numeric_limits<double>::quiet_NaN()};
+  mutable double cached_command_probe{std::numeric_limits<double>::quiet_NaN()};
 
   // ---- CVODE callbacks
   static int rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
@@ -477,6 +490,7 @@ struct Simulator::Impl {
     }
     const CommandSample before = command_at(state.t);
     commands = std::move(c);
+    cached_command_t = std::numeric_limits<double>::quiet_NaN();
     piece_probe = next_probe(state.t);
     const CommandSample after = command_at(state.t);
     if (!(before.length - after.length).isZero(1e-12)) needs_reinit = true;
