@@ -15,6 +15,7 @@
 // figure, bounded in time, that leaves no process and no /dev/shm/fastrtps_* segment of its own behind.
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,12 +26,14 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/log/Log.hpp>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -307,9 +310,25 @@ std::pair<nlohmann::json, nlohmann::json> finish_pingpong(PingPong& p, const Opt
   return {read_json(dir / "ping.json"), read_json(dir / "pong.json")};
 }
 
-/// Runs the loop; returns tt-mission's summary and the stage observer's figures.
+/// CPU time [s] (user + system) of the children this process has waited for so far.
+double children_cpu_s() {
+  rusage u{};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+/// Runs the loop; returns tt-mission's summary and the stage observer's figures (with the CPU time of the
+/// four processes). A goal that tt-mission reports as not succeeded (exit 1, e.g. the twin faulted on a late
+/// command) still has its latency figures: they are returned with "goal_succeeded": false in the summary.
 std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopProfile& profile, const fs::path& dir,
                                                    int domain, const std::function<void()>& on_started) {
+  if (profile.secure) {
+    // secure.xml repeats local.xml's transport and per-topic profiles (same QoS), which this process loaded for
+    // the local run; Fast DDS keeps the first and reports each repeat as an error. Not one here.
+    eprosima::fastdds::dds::Log::SetErrorStringFilter(std::regex("^(?!Error adding (profile|the transport) )"));
+  }
+  const double cpu_before = children_cpu_s();
   tt::dds::DdsOptions observer_dds = o.dds;
   observer_dds.domain_id = domain;
   observer_dds.profile_file = profile.file;
@@ -340,6 +359,7 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
   // A healthy loop answers within two periods: tt-ik's hop in one, and the twin acknowledges the command at
   // its next tick, up to one more. tt-mission counts a state later than that as a deadline miss.
   std::snprintf(period, sizeof period, "%.9g", 2.0 / o.rate_hz);
+  const auto mission_start = std::chrono::steady_clock::now();
   auto mission = start("tt-mission", {"--time-base", "wall", "--goals", "eq31", "--periods", std::to_string(o.periods),
                                       "--control-period", period, "--label", "bench_loop_latency", "--out",
                                       (dir / "summary.json").string()});
@@ -347,6 +367,7 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
   // The goal lasts its lead-in and ramps plus the periods; discovery and enabling take a few seconds more.
   node.loop().run_until([&] { return !mission->running(); }, std::chrono::seconds(25 + 2 * o.periods));
   const std::optional<int> status = mission->wait(0ms);
+  const double mission_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - mission_start).count();
   std::string failed;
   for (auto& [name, child] : services) {
     if (!child->running()) failed += " " + name + " died (" + exit_text(*child->wait(0ms)) + ", see " +
@@ -358,11 +379,21 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
     mission->stop();
     throw std::runtime_error("tt-mission did not finish in time (see " + (dir / "tt-mission.log").string() + ")" + failed);
   }
-  if (*status != 0)
+  const bool goal_failed = WIFEXITED(*status) && WEXITSTATUS(*status) == 1 && fs::exists(dir / "summary.json");
+  if (*status != 0 && !goal_failed)
     throw std::runtime_error("tt-mission failed, " + exit_text(*status) + " (see " + (dir / "tt-mission.log").string() +
                              ")" + failed);
+  if (goal_failed)
+    spdlog::warn("{} loop: the eq. 31 goal did not succeed (see {}); its latency figures are reported", profile.label,
+                 (dir / "tt-mission.log").string());
   observer.write_csv(dir / "stages.csv");
-  return {read_json(dir / "summary.json"), observer.result(1e6 / o.rate_hz)};
+  nlohmann::json summary = read_json(dir / "summary.json");
+  summary["goal_succeeded"] = !goal_failed;
+  nlohmann::json stages = observer.result(1e6 / o.rate_hz);
+  // The four processes' CPU time (all reaped by now) per second of the goal, in % of one core.
+  stages["cpu_s"] = children_cpu_s() - cpu_before;
+  stages["cpu_percent_of_one_core"] = 100.0 * (children_cpu_s() - cpu_before) / mission_s;
+  return {summary, stages};
 }
 
 double ratio(double loop, double base) { return base > 0.0 ? loop / base : 0.0; }
@@ -406,6 +437,12 @@ void print_secure(const nlohmann::json& local, const nlohmann::json& local_stage
               diff(local["latency_us"], secure["latency_us"], "p50"), diff(local["latency_us"], secure["latency_us"], "p99"),
               diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p50"),
               diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p99"));
+  std::printf("  CPU of the four processes [%% of one core over the goal]: local %.0f, secure %.0f\n",
+              local_stages["cpu_percent_of_one_core"].get<double>(), secure_stages["cpu_percent_of_one_core"].get<double>());
+  if (!local.value("goal_succeeded", true) || !secure.value("goal_succeeded", true))
+    std::printf("  goal NOT succeeded in the %s loop (the twin faulted on late commands; figures up to the abort)\n",
+                !local.value("goal_succeeded", true) ? (!secure.value("goal_succeeded", true) ? "local and the secure" : "local")
+                                                     : "secure");
   std::printf("  secure deadline misses: loop %zu states more than two periods after their setpoint, %zu tt-ik answers "
               "over a period, %zu RigState QoS deadlines\n",
               secure["deadline_misses"].get<std::size_t>(), secure_stages["setpoint_to_command_over_period"].get<std::size_t>(),

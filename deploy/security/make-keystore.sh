@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # make-keystore.sh OUTDIR [--processes twin,bridge,ik,planner,mission,ttctl,record] [--domains MIN-MAX]
 #                         [--days N] [--ca-subject-prefix TEXT] [--source-profile FILE]
+#                         [--metadata-protection ENCRYPT|SIGN|NONE]
 #
 # Makes the keystore of the `secure` profile (DDS Security: PKI-DH authentication, Access-Permissions,
 # AES-GCM-GMAC encryption) in OUTDIR:
@@ -55,10 +56,10 @@ declare -A subscribes=(
 )
 # ----------------------------------------------------------------------------------------------------------
 
-usage() { sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 outdir="" processes="twin,bridge,ik,planner,mission,ttctl,record" domains="0-232" days=730
-ca_prefix="tensegrity-twin" source_profile="$here/../profiles/local.xml"
+ca_prefix="tensegrity-twin" source_profile="$here/../profiles/local.xml" metadata=ENCRYPT
 while [ $# -gt 0 ]; do
   case "$1" in
     --processes) [ $# -ge 2 ] || usage; processes="$2"; shift 2 ;;
@@ -66,6 +67,7 @@ while [ $# -gt 0 ]; do
     --days) [ $# -ge 2 ] || usage; days="$2"; shift 2 ;;
     --ca-subject-prefix) [ $# -ge 2 ] || usage; ca_prefix="$2"; shift 2 ;;
     --source-profile) [ $# -ge 2 ] || usage; source_profile="$2"; shift 2 ;;
+    --metadata-protection) [ $# -ge 2 ] || usage; metadata="$2"; shift 2 ;;
     -h|--help) usage ;;
     -*) die "unknown option $1" ;;
     *) [ -z "$outdir" ] || die "one OUTDIR only (got '$outdir' and '$1')"; outdir="$1"; shift ;;
@@ -77,6 +79,7 @@ command -v openssl >/dev/null || die "openssl is not installed (deploy/setup.sh 
 domain_min="${BASH_REMATCH[1]}" domain_max="${BASH_REMATCH[2]}"
 { [ "$domain_min" -le "$domain_max" ] && [ "$domain_max" -le 232 ]; } || die "--domains: need MIN <= MAX <= 232"
 [[ "$days" =~ ^[0-9]+$ ]] && [ "$days" -ge 31 ] || die "--days must be a whole number >= 31"
+[[ "$metadata" =~ ^(ENCRYPT|SIGN|NONE)$ ]] || die "--metadata-protection must be ENCRYPT, SIGN or NONE"
 [ -f "$source_profile" ] || die "--source-profile $source_profile does not exist"
 grep -q 'per-topic QoS' "$source_profile" || die "$source_profile has no '<!-- ... per-topic QoS ... -->' block to copy"
 
@@ -155,7 +158,7 @@ cat >"$outdir/governance.xml" <<EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>$metadata</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
         <!-- Any other topic (benchmarks, tools): still access-controlled and encrypted; no grant names one
@@ -166,7 +169,7 @@ cat >"$outdir/governance.xml" <<EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>$metadata</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>

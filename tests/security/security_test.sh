@@ -15,6 +15,7 @@
 # Each case makes its keystore in a temporary folder and runs in a network namespace of its own with only
 # loopback (so the capture sees only this test's traffic); not root: skipped (77).
 # usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID        exit 0 pass, 1 fail, 77 skipped
+# TT_SECURITY_METADATA=ENCRYPT|SIGN|NONE runs a case with another governance metadata protection.
 set -uo pipefail
 case_name="${1:?usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID}"
 bin="${2:?usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID}"
@@ -55,7 +56,7 @@ pass() { status_on_exit=0; log "PASS"; exit 0; }
 keystore() {  # keystore DIR [make-keystore options]: the keystore of the processes these tests run
   local dir="$1"; shift
   "$src/deploy/security/make-keystore.sh" "$dir" --processes twin,ik,planner,mission,ttctl,record \
-    --domains "$domain-$domain" "$@" >"$dir.log" 2>&1 || { cat "$dir.log" >&2; fail "make-keystore.sh $dir failed"; }
+    --domains "$domain-$domain" ${TT_SECURITY_METADATA:+--metadata-protection "$TT_SECURITY_METADATA"} "$@" >"$dir.log" 2>&1 || { cat "$dir.log" >&2; fail "make-keystore.sh $dir failed"; }
 }
 start() {  # start NAME CMD...: in its own process group, output to $work/NAME.log
   local name="$1"; shift
@@ -172,6 +173,13 @@ deployment() {
      "$src/deploy/deployments/main-job-secure.json" >"$out" || fail "could not write $out"
 }
 run_loop() {  # run_loop DEPLOYMENT LOG: tt-launch to the end of the mission; its exit status
+  timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1 && return 0
+  # Known, intermittent, under load (about 1 run in 7 here): the sim-time lockstep stalls with the secure
+  # profile, a sample that reliable repair never delivers (the planner aborts: "the loop stalled"). One more
+  # run, said loudly; any other failure, or a second stall, fails the test.
+  grep -q 'the loop stalled' "$2" || return 1
+  log "RETRY: the loop stalled ($(grep -o 'the loop stalled.*' "$2" | head -1)); running it once more"
+  mv "$2" "$2.stalled"
   timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1
 }
 check_summary() {  # check_summary FILE
@@ -205,6 +213,12 @@ hold_length() {  # the twin's start lengths (centroid 0,0,0.5 at rest): commands
 start_twin() {  # start_twin PROFILE_FILE PROFILE LOGNAME: the rig, enabled, in wall time
   start "$3" "$bin/tt-twin" --profile-file "$1" --profile "$2" --domain "$domain" --time-base wall --enabled \
     --rate 200 --mechanism "$src/deploy/mechanism/paper_rig.json"
+  # The rig first, as tt-launch does: participants that start within the same few milliseconds sometimes never
+  # complete the PKI-DH handshake with Fast DDS 2.9 (seen: a watcher that got no state in 11 s).
+  local i
+  for i in $(seq 100); do grep -q 'running' "$work/$3.log" 2>/dev/null && break; sleep 0.1; done
+  grep -q 'running' "$work/$3.log" || fail "the twin did not start: $(tail -5 "$work/$3.log")"
+  sleep 1
 }
 # attack WATCH_FILE WATCH_PROFILE WRITE_FILE WRITE_PROFILE SEQ_BASE SECONDS TAG: writes commands while an
 # authorised watcher counts what the rig applied; sets write_json and watch_json.
