@@ -215,12 +215,12 @@ double median(std::vector<double> x) {
 /// started.
 struct Mover {
   std::atomic<bool> stop{false};
-  std::chrono::steady_clock::time_point started{};
+  std::chrono::system_clock::time_point started{};
   std::thread thread{};
   Mover(RigPeer& peer, double rate, std::chrono::milliseconds duration) {
     const auto enabled = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_ENABLED; }, 5s);
     if (!enabled) throw std::runtime_error("the rig did not enable");
-    started = std::chrono::steady_clock::now();
+    started = std::chrono::system_clock::now();
     const std::array<double, 3> l0 = enabled->length_measured();
     thread = std::thread([this, &peer, l0, rate, duration] { peer.stream(l0, rate, duration, 100.0, &stop); });
   }
@@ -237,8 +237,6 @@ struct Mover {
 TEST(BridgeProcess, StuckValveTripsTheControllersFollowingErrorAndTheFaultCodeReachesRigState) {
   // The controller's own check (20 mm for 50 ms, the default) sees the stuck axis first; the bridge reports
   // the axis's fault code. At 50 mm/s the target leaves a stuck axis 20 mm behind 0.4 s after it sticks.
-  const auto t0 = std::chrono::steady_clock::now();
-  constexpr double kStickAt = 4.0;
   auto emulator = tt::test::start_emulator("stick-emulator", 15040, {"--fault", "stick:0@4"});
   auto bridge = tt::test::start_bridge("stick-bridge", 140, 15040);
   RigPeer peer(140);
@@ -246,14 +244,16 @@ TEST(BridgeProcess, StuckValveTripsTheControllersFollowingErrorAndTheFaultCodeRe
   peer.request(tt::RIG_REQUEST_ENABLE);
   Mover mover(peer, 0.05, 5500ms);
   const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 8s);
+  const auto arrived = std::chrono::system_clock::now();
   ASSERT_TRUE(fault) << bridge->output() << emulator->output();
-  const double moving_since = std::max(kStickAt, std::chrono::duration<double>(mover.started - t0).count());
-  const double detected = since(t0) - moving_since;
+  const auto stuck = tt::test::logged_at(*emulator, "fault injected");
+  ASSERT_TRUE(stuck) << emulator->output();
+  const double detected = tt::test::seconds_between(std::max(*stuck, mover.started), arrived);
   spdlog::info("stuck valve (moving at 50 mm/s) reported {:.3f} s after it stuck: {}", detected, fault->fault_text());
   EXPECT_NE(fault->fault_flags() & tt::RIG_FAULT_CONTROLLER, 0U);
   EXPECT_NE(fault->fault_text().find("servo controller axis 0: following error"), std::string::npos)
       << fault->fault_text();
-  EXPECT_GT(detected, 0.4 + 0.05 - 0.05);  // 20 mm at 50 mm/s, for 50 ms (less the emulator's start-up)
+  EXPECT_GT(detected, 0.4 + 0.05 - 0.01);  // 20 mm at 50 mm/s, for 50 ms (less the log's 1 ms resolution)
   EXPECT_LT(detected, 0.4 + 0.05 + 0.5);
   EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 1: disabled", 2s))
       << "the bridge disables the other axes: " << emulator->output();
@@ -262,8 +262,6 @@ TEST(BridgeProcess, StuckValveTripsTheControllersFollowingErrorAndTheFaultCodeRe
 TEST(BridgeProcess, StuckValveFaultsOnTheBridgesOwnFollowingErrorWhenTheControllersIsLoose) {
   // A controller whose own check is loose (0.5 m here): the bridge's check (30 mm for 0.1 s) catches the
   // stuck axis 0.6 s + 0.1 s after it sticks at 50 mm/s, and the controller never reports a fault.
-  const auto t0 = std::chrono::steady_clock::now();
-  constexpr double kStickAt = 4.0;
   auto emulator = tt::test::start_emulator("stick-loose-emulator", 15041,
                                            {"--fault", "stick:0@4", "--following-error", "0.5"});
   auto bridge = tt::test::start_bridge("stick-loose-bridge", 141, 15041);
@@ -272,14 +270,16 @@ TEST(BridgeProcess, StuckValveFaultsOnTheBridgesOwnFollowingErrorWhenTheControll
   peer.request(tt::RIG_REQUEST_ENABLE);
   Mover mover(peer, 0.05, 6000ms);
   const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 8s);
+  const auto arrived = std::chrono::system_clock::now();
   ASSERT_TRUE(fault) << bridge->output() << emulator->output();
-  const double moving_since = std::max(kStickAt, std::chrono::duration<double>(mover.started - t0).count());
-  const double detected = since(t0) - moving_since;
+  const auto stuck = tt::test::logged_at(*emulator, "fault injected");
+  ASSERT_TRUE(stuck) << emulator->output();
+  const double detected = tt::test::seconds_between(std::max(*stuck, mover.started), arrived);
   spdlog::info("stuck valve, loose controller check: the bridge reported {:.3f} s after it stuck: {}", detected,
                fault->fault_text());
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_CONTROLLER) << fault->fault_text();
   EXPECT_NE(fault->fault_text().find("axis 0 does not follow"), std::string::npos) << fault->fault_text();
-  EXPECT_GT(detected, 0.6 + 0.1 - 0.05);
+  EXPECT_GT(detected, 0.6 + 0.1 - 0.01);
   EXPECT_LT(detected, 0.6 + 0.1 + 0.5);
   EXPECT_TRUE(tt::test::wait_for_log(*emulator, "controller axis 0: disabled", 2s)) << emulator->output();
   EXPECT_EQ(emulator->output().find("following error"), std::string::npos) << emulator->output();
@@ -322,8 +322,13 @@ TEST(BridgeProcess, LateRepliesShowInTheStateStampsAndFaultPastTheRoundTripBound
   EXPECT_GE(age_min, 6.0 - 0.3);
   EXPECT_GE(period_min, 8.0 - 0.3);
   const auto fault = peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 5s);
+  const auto arrived = std::chrono::system_clock::now();
   ASSERT_TRUE(fault) << bridge->output();
-  const double detected = since(t0) - 5.0;
+  // The server applies the latency from the first request after 5 s since its start ("serving" is logged
+  // as it starts).
+  const auto serving = tt::test::logged_at(*emulator, "serving the register map");
+  ASSERT_TRUE(serving) << emulator->output();
+  const double detected = tt::test::seconds_between(*serving, arrived) - 5.0;
   spdlog::info("replies 14 ms late reported {:.3f} s after they began: {}", detected, fault->fault_text());
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_COMMUNICATION) << fault->fault_text();
   EXPECT_NE(fault->fault_text().find("replies late: Modbus round trip 1"), std::string::npos) << fault->fault_text();
@@ -334,7 +339,7 @@ TEST(BridgeProcess, LateRepliesShowInTheStateStampsAndFaultPastTheRoundTripBound
 TEST(BridgeProcess, BrokenSpringFaultsWhileMoving) {
   // Moving at 10 mm/s (twice the 5 mm/s rest speed: the at-rest check cannot see it) with the statics'
   // feed-forward; spring 0 breaks at 6 s: the measured forces leave the feed-forward, FAULT (force limit).
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::system_clock::now();
   constexpr double kBreakAt = 6.0;
   auto emulator = tt::test::start_emulator("spring-moving-emulator", 15043, {"--fault", "break:0@6"});
   auto bridge = tt::test::start_bridge("spring-moving-bridge", 143, 15043);
@@ -342,7 +347,7 @@ TEST(BridgeProcess, BrokenSpringFaultsWhileMoving) {
   ASSERT_TRUE(peer.wait_for([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_DISABLED; }, 10s));
   peer.request(tt::RIG_REQUEST_ENABLE);
   Mover mover(peer, 0.01, 9000ms);
-  ASSERT_LT(std::chrono::duration<double>(mover.started - t0).count(), kBreakAt - 0.5) << "start-up too slow";
+  ASSERT_LT(tt::test::seconds_between(t0, mover.started), kBreakAt - 0.5) << "start-up too slow";
   std::optional<tt::RigState> before;
   const auto fault = peer.wait_for(
       [&](const tt::RigState& s) {
@@ -350,14 +355,17 @@ TEST(BridgeProcess, BrokenSpringFaultsWhileMoving) {
         return s.mode() == tt::RIG_MODE_FAULT;
       },
       10s);
+  const auto arrived = std::chrono::system_clock::now();
   ASSERT_TRUE(fault) << bridge->output();
-  const double detected = since(t0) - kBreakAt;
+  const auto broken = tt::test::logged_at(*emulator, "fault injected");
+  ASSERT_TRUE(broken) << emulator->output();
+  const double detected = tt::test::seconds_between(*broken, arrived);
   spdlog::info("spring broken at 10 mm/s reported {:.3f} s after it broke: {}", detected, fault->fault_text());
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
   EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
   ASSERT_TRUE(before);
   for (int i = 0; i < 3; ++i)
     EXPECT_GT(std::abs(before->length_rate_measured()[static_cast<std::size_t>(i)]), 0.005) << "moving at the fault";
-  EXPECT_GT(detected, 0.1);
+  EXPECT_GT(detected, 0.1 - 0.01);
   EXPECT_LT(detected, 0.1 + 0.5);
 }

@@ -4,6 +4,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -43,6 +46,30 @@ inline bool wait_for_log(const ChildProcess& p, const std::string& text, std::ch
     std::this_thread::sleep_for(10ms);
   }
   return false;
+}
+
+/// When the child logged the first line containing `text`, from the line's timestamp (our log pattern,
+/// "YYYY-MM-DDTHH:MM:SS.mmm", local time), or nullopt: the instant a fault was really injected, whatever the
+/// child's start-up took.
+inline std::optional<std::chrono::system_clock::time_point> logged_at(const ChildProcess& p, const std::string& text) {
+  const std::string out = p.output();
+  const auto hit = out.find(text);
+  if (hit == std::string::npos) return std::nullopt;
+  const auto line = out.rfind('\n', hit);
+  const std::string stamp = out.substr(line == std::string::npos ? 0 : line + 1, 23);
+  std::tm tm{};
+  std::istringstream in(stamp.substr(0, 19));
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail() || stamp.size() < 23 || stamp[19] != '.') return std::nullopt;
+  tm.tm_isdst = -1;
+  const std::time_t seconds = std::mktime(&tm);
+  if (seconds == static_cast<std::time_t>(-1)) return std::nullopt;
+  return std::chrono::system_clock::from_time_t(seconds) + std::chrono::milliseconds(std::stoi(stamp.substr(20, 3)));
+}
+
+/// Seconds from `from` to `to`.
+inline double seconds_between(std::chrono::system_clock::time_point from, std::chrono::system_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
 }
 
 inline std::unique_ptr<ChildProcess> start_emulator(const std::string& name, int port, std::vector<std::string> extra = {}) {

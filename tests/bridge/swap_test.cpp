@@ -272,12 +272,12 @@ TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
 }
 
 TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
-  // Spring 0 breaks 7 s after the emulator started: mid-way through the 6.8 s eq. 31 goal, which starts a few
-  // seconds after the processes do. The actuators are moving fast there, so only the moving check (the
+  // Spring 0 breaks 4 s after the emulator started: within the 6.8 s eq. 31 goal, which starts 0.5..3 s after
+  // the processes do. The actuators are moving fast there, so only the moving check (the
   // measured forces against tt-ik's feed-forward) can see it.
-  constexpr double kBreakAt = 7.0;
+  constexpr double kBreakAt = 4.0;
   const auto t0 = std::chrono::steady_clock::now();
-  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@7"});
+  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@4"});
   RigPeer peer(144);
   enable(peer, "bridge.json");
   const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
@@ -291,8 +291,11 @@ TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
         return s.mode() == tt::RIG_MODE_FAULT;
       },
       15s);
+  const auto arrived = std::chrono::system_clock::now();
   ASSERT_TRUE(fault) << stack.rig_process(1).output();
-  const double detected = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - kBreakAt;
+  const auto broken = tt::test::logged_at(stack.rig_process(0), "fault injected");
+  ASSERT_TRUE(broken) << stack.rig_process(0).output();
+  const double detected = tt::test::seconds_between(*broken, arrived);
   spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
   EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
   EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
@@ -300,7 +303,7 @@ TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
   const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
                       before->length_rate_measured()[2]);
   EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
-  EXPECT_GT(detected, 0.1);
+  EXPECT_GT(detected, 0.1 - 0.01);
   EXPECT_LT(detected, 0.1 + 0.5);
   const std::optional<int> status = goal->wait(10s);
   ASSERT_TRUE(status);

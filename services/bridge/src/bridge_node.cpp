@@ -131,10 +131,10 @@ void BridgeNode::on_cycle() {
     }
   }
   if (out.state) {
-    // The supervised quantities' worst values, every 10 s while ENABLED and when it ends: what an operator
+    // The supervised quantities' worst values, every 5 s while ENABLED and when it ends: what an operator
     // tunes the fault thresholds against on a real rig.
     const bool enabled = out.state->mode() == tt::RIG_MODE_ENABLED;
-    if ((enabled && read_end - statistics_since_ns_ > 10'000'000'000) ||
+    if ((enabled && read_end - statistics_since_ns_ > 5'000'000'000) ||
         (!enabled && last_mode_ == tt::RIG_MODE_ENABLED)) {
       const BridgeCore::Statistics st = core_.take_statistics();
       node_.log().info("over {} cycles: following error max {:.2f} mm, force vs feed-forward max {:.1f} N, force vs "
