@@ -328,6 +328,9 @@ case_wire() {
   result="$(python3 "$here/wire_check.py" "$work/secure.pcap" "${needles[@]}")" || fail "wire_check on the secure capture"
   log "secure: $result"
   [ "$(jq .datagrams.srtps <<<"$result")" -gt 1000 ] || fail "secure: too few protected (SRTPS) datagrams: $result"
+  # Outside SPDP and the handshake, every submessage is protected (before the participant key is there, each
+  # submessage on its own: SEC_PREFIX/BODY/POSTFIX).
+  [ "$(jq .plain_submessages <<<"$result")" -eq 0 ] || fail "secure: RTPS submessages in the clear: $result"
   for n in "${topics[@]}" "${ids[@]}"; do
     # Allowed only where DDS Security sends in the clear by design: the participant announcement (name) and
     # the handshake (the certificate's subject, the signed permissions document with its topic names).
@@ -346,6 +349,7 @@ case_wire() {
   [ "$rc" -eq 0 ] || { tail -30 "$work/launch-local.log" >&2; fail "local run: exit $rc"; }
   result="$(python3 "$here/wire_check.py" "$work/local.pcap" "${needles[@]}")" || fail "wire_check on the local capture"
   log "local: $result"
+  [ "$(jq .plain_submessages <<<"$result")" -gt 1000 ] || fail "local: too few clear RTPS submessages: $result"
   for n in "${topics[@]}" "${types[@]}" "${values[@]}" "${ids[@]}"; do
     [ "$(jq --arg n "$n" '.needles[$n].other' <<<"$result")" -gt 0 ] || fail "local: '$n' not found in clear text: $result"
   done

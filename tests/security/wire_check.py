@@ -9,7 +9,9 @@ occurs. Classes of an RTPS datagram:
   - "public": unprotected messages that DDS Security sends in the clear by design: the participant
     announcement (SPDP, writer 0x000100c2) and the authentication handshake (ParticipantStatelessMessage,
     writer 0x000201c3), which carries the certificate and the signed permissions document;
-  - "other": any other RTPS message (SEDP, user data, heartbeats, ...).
+  - "other": any other RTPS message (SEDP, user data, heartbeats, ...); "plain_submessages" counts those of them
+    that carry a submessage that is not SEC_PREFIX/SEC_BODY/SEC_POSTFIX (submessage protection) or Fast DDS's
+    vendor submessage 0x80.
 The secure profile must show no needle in "srtps" or "other"; the local profile shows them in "other".
 Parsed with the standard library only (pcap, Ethernet or Linux cooked or raw IP, IPv4, UDP, RTPS).
 """
@@ -119,6 +121,7 @@ def main():
         parser.error("give at least one --needle")
     counts = {"srtps": 0, "public": 0, "other": 0, "not_rtps": 0}
     other_kinds = {}
+    plain = 0  # "other" datagrams with a submessage in the clear (DATA, DATA_FRAG, HEARTBEAT, ACKNACK, GAP, ...)
     found = {n: {"srtps": 0, "public": 0, "other": 0, "not_rtps": 0} for n in args.needle}
     encoded = {n: n.encode() for n in args.needle}
     try:
@@ -128,6 +131,8 @@ def main():
             if kind == "other":
                 k = submessages(payload)
                 other_kinds[k] = other_kinds.get(k, 0) + 1
+                if any(not (n.startswith("SEC_") or n == "0x80") for n in k.split("+") if n):
+                    plain += 1
             for n, raw in encoded.items():
                 if raw in payload:
                     found[n][kind] += 1
@@ -135,7 +140,7 @@ def main():
         print(f"wire_check: {e}", file=sys.stderr)
         return 2
     top = dict(sorted(other_kinds.items(), key=lambda kv: -kv[1])[:8])
-    print(json.dumps({"datagrams": counts, "needles": found, "other_kinds": top}))
+    print(json.dumps({"datagrams": counts, "plain_submessages": plain, "needles": found, "other_kinds": top}))
     return 0
 
 
