@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -46,6 +47,9 @@ struct Trace {
   double duration{0.0};
   std::string final_state;
   std::string reason;  ///< of the last status
+  /// tt-ik restarted the feed-forward at rest mid-goal because the setpoint stream had a gap (planner or IK
+  /// starved for more than its --max-gap): the command path then is no longer the goal's, on either rig.
+  bool setpoints_starved{false};
 };
 
 /// The processes of a deployment, started as the file lists them (rig first) on a test domain; stopped in
@@ -67,6 +71,8 @@ class Stack {
     for (const auto& p : d_.at("rig").at("processes")) start(p);
     for (const auto& p : d_.at("processes")) start(p);
   }
+  /// The process the deployment names `name`.
+  tt::test::ChildProcess& process(const std::string& name) { return *children_.at(names_.at(name)); }
   ~Stack() {
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
   }
@@ -107,12 +113,16 @@ class Stack {
     return std::make_unique<tt::test::ChildProcess>(
         args, env_, tt::test::log_path(name() + "-" + p.at("name").get<std::string>() + suffix));
   }
-  void start(const json& p) { children_.push_back(make(p)); }
+  void start(const json& p) {
+    names_[p.at("name").get<std::string>()] = children_.size();
+    children_.push_back(make(p));
+  }
 
   json d_;
   int domain_;
   std::map<std::string, std::string> env_;
   std::vector<std::unique_ptr<tt::test::ChildProcess>> children_;
+  std::map<std::string, std::size_t> names_;
 };
 
 /// The final state, start stamp and duration of a goal from ttctl's JSON lines.
@@ -159,6 +169,7 @@ Trace run_eq31(const fs::path& deployment_file, int domain) {
   Trace trace;
   std::int64_t start_ns = 0;
   parse_goal(goal->output(), trace, start_ns);
+  trace.setpoints_starved = stack.process("ik").output().find("feed-forward started at rest (gap of") != std::string::npos;
   for (const auto& [stamp, r] : states) {
     const double t = static_cast<double>(stamp - start_ns) * 1e-9;
     if (t >= 0.0 && t <= trace.duration) trace.r.emplace_back(t, r);
@@ -184,16 +195,21 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
   EXPECT_EQ(twin, bridge) << "everything but the rig (and the deployment's name and text) must be the same";
 }
 
-/// run_eq31, again (at most 3 runs) when the goal aborted because a rig's command stream stalled past its
-/// timeout: on a host loaded by parallel builds a process can be starved for 0.2 s, which is the safety
-/// rule working, not a disagreement between the rigs. Any other abort is returned as it is.
+/// run_eq31, again (at most 3 runs) when the goal's command stream was starved upstream of the rig: the goal
+/// aborted because a rig's command stream stalled past its timeout, or tt-ik restarted the feed-forward at rest
+/// after a gap in the setpoints (which on a 1 Hz circle leaves the platform ringing at its 4-8 Hz modes until a
+/// cable goes slack: here 2.6 s after a restart 1.6 s into the goal). On a host loaded by parallel builds the
+/// planner or tt-ik can be starved for 0.1..0.2 s; that is their safety rules working, not a disagreement
+/// between the rigs. Any other abort, and any success, is returned as it is.
 Trace run_eq31_unstarved(const fs::path& deployment_file, int domain) {
   Trace trace;
   for (int attempt = 0; attempt < 3; ++attempt) {
     trace = run_eq31(deployment_file, domain);
-    if (trace.final_state == "succeeded" || trace.reason.find("no command for") == std::string::npos) break;
-    spdlog::warn("{}: goal aborted by a starved command stream ({}); running it again", deployment_file.string(),
-                 trace.reason);
+    const bool stalled = trace.final_state != "succeeded" && trace.reason.find("no command for") != std::string::npos;
+    const bool restarted = trace.final_state != "succeeded" && trace.setpoints_starved;
+    if (!stalled && !restarted) break;
+    spdlog::warn("{}: goal aborted after a starved {} ({}); running it again", deployment_file.string(),
+                 stalled ? "command stream" : "setpoint stream (tt-ik restarted the feed-forward)", trace.reason);
   }
   return trace;
 }
