@@ -165,9 +165,12 @@ log "rig seen again at $(elapsed) s: $(jq -c '.state | {mode}' "$work/state-afte
 jq -e '.state.mode == "fault"' "$work/state-after.json" >/dev/null || fail "the rig did not fault on the cut (state: $(cat "$work/state-after.json"))"
 ctl ttctl rig enable --timeout 3 >/dev/null 2>&1 && fail "ENABLE from FAULT was accepted without a reset"
 ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset after the cut"
-# The rig held where the cut caught it, mid-circle: bring it back to the start first, as an operator would.
+# The rig held where the cut caught it, mid-circle at 1.3 m/s: the platform was left swaying on its springs
+# (about 1 m/s and 8 rad/s right after the reset here), and the sway decays only as twin time passes (time
+# constant ~3 s; in sim time the twin's clock stands still while no command comes). Bring it back to the start
+# slowly, as an operator would, so that the sway has died down before the precision goal.
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable after the reset"
-ctl ttctl goal move-to 0,0,0.5 --wait --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
+ctl ttctl goal move-to 0,0,0.5 --duration 20 --wait --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
 # Bound 50 mm, not 5: after the cut the first eq. 31 shows 8..22 mm and tt-ik rejects a setpoint with
 # commanded rates of 5..1000 m/s (dynamic feed-forward state from before the gap?): an open finding, see
 # deploy/multihost/README.md. The goal must still succeed.

@@ -3,6 +3,7 @@
 // ranges, the least cable tension, loop latency setpoint -> command -> state, and deadline misses.
 // Writes summary.json and prints its path last.
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -240,7 +241,9 @@ class Mission {
   std::optional<tt::mission::TrajectoryScore> run_goal(const std::string& name) {
     tt::Goal goal;
     goal.header().stamp_ns(node_.clock().now_ns());
-    goal_id_ = "mission-" + name + "-" + std::to_string(++goal_count_);
+    // Unique per run: goal_status is transient local and keyed by goal id, so a second tt-mission against the same
+    // planner got the first run's final "succeeded" of the same id late and took it for its new goal's.
+    goal_id_ = "mission-" + name + "-" + std::to_string(++goal_count_) + "-" + run_token_;
     goal.goal_id(goal_id_);
     goal.period(options_.period);
     goal.number_of_periods(static_cast<unsigned>(options_.periods));
@@ -355,6 +358,12 @@ class Mission {
   std::optional<TrajectoryRecorder> recorder_;
   std::string goal_id_;
   int goal_count_{0};
+  std::string run_token_{[] {
+    char text[24];
+    std::snprintf(text, sizeof text, "%llx", static_cast<unsigned long long>(
+                                                 std::chrono::system_clock::now().time_since_epoch().count()));
+    return std::string(text);
+  }()};
   std::map<std::uint64_t, std::int64_t> setpoint_sent_ns_;
   std::map<std::uint64_t, std::uint64_t> command_to_setpoint_;
   std::map<std::uint64_t, double> latency_us_;
