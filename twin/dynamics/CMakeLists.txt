@@ -18,6 +18,9 @@ target_link_libraries(tt_dynamics
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared)
 set_target_properties(tt_dynamics PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The compiled vector kernels round exactly as SUNDIALS' own (src/compiled_sundials_ops.hpp): no contraction of
+# a * x + b * y into a fused multiply-add, whatever -march a build adds.
+set_source_files_properties(src/compiled_sundials_ops.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 tt_warnings(tt_dynamics)
 
 # tt_scenario: the offline scenario file (JSON, twin/dynamics/README.md) -> Model, initial State, commands.
