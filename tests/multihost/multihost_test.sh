@@ -27,6 +27,12 @@ probe="tt-mh-$$-probe"
 ip netns add "$probe" 2>/dev/null || skip "ip netns add is not permitted here"
 ip netns del "$probe"
 
+# The profile's 4 MiB socket buffers are capped at these (deploy/multihost/60-tt-multihost.conf); below them
+# the control host drops datagrams in bursts and the figures get worse (the checks still hold).
+for key in rmem_max wmem_max; do
+  [ "$(cat /proc/sys/net/core/$key)" -ge 4194304 ] || log "note: net.core.$key < 4 MiB: socket buffers capped"
+done
+
 tag="tt-mh-$$"
 ns_ds="$tag-ds"; ns_rig="$tag-rig"; ns_ctl="$tag-ctl"
 work="$(mktemp -d /tmp/tt-multihost.XXXXXX)"
@@ -86,19 +92,25 @@ cat > "$work/hosts.json" <<JSON
 JSON
 python3 "$src/deploy/multihost/render.py" "$work/hosts.json" "$work/hosts" >/dev/null || fail "render.py"
 
+# Real-time round-robin priority for every process of the installation, as on a rig computer (systemd's
+# LimitRTPRIO): with two CPU hogs on 2 cores, the loop otherwise missed the rig's 0.2 s command timeout mid-goal
+# (the rig faulted during the first eq. 31) and new participants took 7-9 s to discover the rig.
+# TT_MULTIHOST_RT=0 runs them at normal priority.
+rt=""
+if [ "${TT_MULTIHOST_RT:-1}" != 0 ] && chrt -r 20 true 2>/dev/null; then rt="chrt -r 20"; fi
 # run_in NS HOST CMD...: CMD in NS with HOST's environment (what tt-launch gives its children), own group.
 run_in() {
   local ns="$1" host="$2"; shift 2
-  ip netns exec "$ns" env $(cat "$work/hosts/$host/dds.env") PATH="$bin:$PATH" TT_LOG_LEVEL=warn "$@"
+  ip netns exec "$ns" $rt env $(cat "$work/hosts/$host/dds.env") PATH="$bin:$PATH" TT_LOG_LEVEL=warn "$@"
 }
 start() {  # start NAME NS HOST CMD...: in the background, logged to $work/NAME.log
   local name="$1"; shift
   setsid bash -c 'run_in "$@"' start "$@" >"$work/$name.log" 2>&1 &
   pids+=("$!")
 }
-export -f run_in; export work bin
+export -f run_in; export work bin rt
 start_server() {  # start_server NAME: the rendered discovery-NAME.sh of the ds host, as an operator runs it
-  setsid ip netns exec "$ns_ds" "$work/hosts/ds/discovery-$1.sh" >"$work/ds-$1.log" 2>&1 &
+  setsid ip netns exec "$ns_ds" $rt "$work/hosts/ds/discovery-$1.sh" >"$work/ds-$1.log" 2>&1 &
   pids+=("$!")
   eval "ds_$1=$!"
 }
@@ -171,10 +183,9 @@ ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset after the cut"
 # slowly, as an operator would, so that the sway has died down before the precision goal.
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable after the reset"
 ctl ttctl goal move-to 0,0,0.5 --duration 20 --wait --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
-# Bound 50 mm, not 5: after the cut the first eq. 31 shows 8..22 mm and tt-ik rejects a setpoint with
-# commanded rates of 5..1000 m/s (dynamic feed-forward state from before the gap?): an open finding, see
-# deploy/multihost/README.md. The goal must still succeed.
-ctl tt-mission --goals eq31 --periods 2 --max-error 0.05 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
+# Bound 10 mm, not 5 um as before the cut: what is left of the sway after the slow move still shows
+# (measured 1.4..2.9 mm; 4.7..19 mm with a move as fast as the limits allow; deploy/multihost/README.md).
+ctl tt-mission --goals eq31 --periods 2 --max-error 0.01 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
   || { cat "$work/mission-after.log" >&2; fail "eq31 after the link came back and a reset"; }
 log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .samples, .max_error_m, .rms_error_m]' "$work/summary-after.json")"
 
