@@ -50,8 +50,12 @@ bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t ste
   // stream that comes late is extrapolated along a parabola rather than a tangent: over a 50 ms gap on eq. 31
   // (~10 m/s^2 along the stroke) the tangent is 12 mm off, the parabola ~1 mm.
   acceleration_ = Vec3::Zero();
+  if (late_ns >= 0 && late_ns <= kLateMax)
+    statistics_.command_late_max = std::max(statistics_.command_late_max, seconds(late_ns));
   if (command_) {
     const double dt = seconds(command.header().stamp_ns() - command_->header().stamp_ns());
+    if (command.header().stamp_ns() != 0 && command_->header().stamp_ns() != 0)
+      statistics_.command_gap_max = std::max(statistics_.command_gap_max, dt);
     if (command.header().stamp_ns() != 0 && dt > 0.0 && dt <= kAccelerationGapMax) {
       acceleration_ = (to_vec(command.length_rate_commanded()) - to_vec(command_->length_rate_commanded())) / dt;
       if (!acceleration_.allFinite()) acceleration_ = Vec3::Zero();

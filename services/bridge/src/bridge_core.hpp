@@ -122,6 +122,8 @@ class BridgeCore {
     double force_mismatch_moving_max{0.0};  ///< [N], measured platform force vs feed-forward, fresh commands
     double force_mismatch_rest_max{0.0};  ///< [N], measured vs statics, at rest
     double round_trip_max{0.0};           ///< [s]
+    double command_gap_max{0.0};          ///< longest time between consecutive commands' stamps [s]
+    double command_late_max{0.0};         ///< latest arrival of a command after its stamp [s]
     long cycles{0};
   };
   [[nodiscard]] Statistics take_statistics() { return std::exchange(statistics_, Statistics{}); }

@@ -138,9 +138,11 @@ void BridgeNode::on_cycle() {
         (!enabled && last_mode_ == tt::RIG_MODE_ENABLED)) {
       const BridgeCore::Statistics st = core_.take_statistics();
       node_.log().info("over {} cycles: following error max {:.2f} mm, force vs feed-forward max {:.1f} N, force vs "
-                       "statics at rest max {:.1f} N, Modbus read round trip max {:.2f} ms",
+                       "statics at rest max {:.1f} N, Modbus read round trip max {:.2f} ms; commands: stamps up to "
+                       "{:.1f} ms apart, up to {:.1f} ms late",
                        st.cycles, st.following_error_max * 1e3, st.force_mismatch_moving_max,
-                       st.force_mismatch_rest_max, st.round_trip_max * 1e3);
+                       st.force_mismatch_rest_max, st.round_trip_max * 1e3, st.command_gap_max * 1e3,
+                       st.command_late_max * 1e3);
       statistics_since_ns_ = read_end;
     } else if (!enabled) {
       (void)core_.take_statistics();
