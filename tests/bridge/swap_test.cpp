@@ -50,6 +50,9 @@ struct Trace {
   /// tt-ik restarted the feed-forward at rest mid-goal because the setpoint stream had a gap (planner or IK
   /// starved for more than its --max-gap): the command path then is no longer the goal's, on either rig.
   bool setpoints_starved{false};
+  /// The rig process itself fell behind real time: tt-twin logged skipped ticks, or the emulated controller's
+  /// host watchdog saw tt-bridge silent for 0.1 s.
+  bool rig_starved{false};
 };
 
 /// The processes of a deployment, started as the file lists them (rig first) on a test domain; stopped in
@@ -73,6 +76,7 @@ class Stack {
   }
   /// The process the deployment names `name`.
   tt::test::ChildProcess& process(const std::string& name) { return *children_.at(names_.at(name)); }
+  [[nodiscard]] bool has_process(const std::string& name) const { return names_.count(name) != 0; }
   ~Stack() {
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
   }
@@ -170,6 +174,9 @@ Trace run_eq31(const fs::path& deployment_file, int domain) {
   std::int64_t start_ns = 0;
   parse_goal(goal->output(), trace, start_ns);
   trace.setpoints_starved = stack.process("ik").output().find("feed-forward started at rest (gap of") != std::string::npos;
+  trace.rig_starved = trace.reason.find("host watchdog") != std::string::npos ||
+                      (stack.has_process("twin") &&
+                       stack.process("twin").output().find("integration slower than real time") != std::string::npos);
   for (const auto& [stamp, r] : states) {
     const double t = static_cast<double>(stamp - start_ns) * 1e-9;
     if (t >= 0.0 && t <= trace.duration) trace.r.emplace_back(t, r);
@@ -195,21 +202,28 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
   EXPECT_EQ(twin, bridge) << "everything but the rig (and the deployment's name and text) must be the same";
 }
 
-/// run_eq31, again (at most 3 runs) when the goal's command stream was starved upstream of the rig: the goal
-/// aborted because a rig's command stream stalled past its timeout, or tt-ik restarted the feed-forward at rest
-/// after a gap in the setpoints (which on a 1 Hz circle leaves the platform ringing at its 4-8 Hz modes until a
-/// cable goes slack: here 2.6 s after a restart 1.6 s into the goal). On a host loaded by parallel builds the
-/// planner or tt-ik can be starved for 0.1..0.2 s; that is their safety rules working, not a disagreement
-/// between the rigs. Any other abort, and any success, is returned as it is.
+/// run_eq31, again (at most 3 runs) when a goal that did not succeed was starved of CPU, upstream of the rig or
+/// in it, as its processes logged: a rig's command stream stalled past its timeout; tt-ik restarted the
+/// feed-forward at rest after a gap in the setpoints (which on a 1 Hz circle leaves the platform ringing at its
+/// 4-8 Hz modes until a cable goes slack: here 2.6 s after a restart 1.6 s into the goal); tt-twin skipped
+/// ticks (it then integrates a stale command over them: slack 0.4 s later, seen once); or the emulated
+/// controller's host watchdog saw tt-bridge silent for 0.1 s. On this host, loaded by parallel builds, any
+/// process can be starved for 0.1..0.2 s; the rules that then fault the rig are working, and the run says
+/// nothing about how the rigs agree. A goal that succeeded, whatever its agreement, and any other abort are
+/// returned as they are.
 Trace run_eq31_unstarved(const fs::path& deployment_file, int domain) {
   Trace trace;
   for (int attempt = 0; attempt < 3; ++attempt) {
     trace = run_eq31(deployment_file, domain);
-    const bool stalled = trace.final_state != "succeeded" && trace.reason.find("no command for") != std::string::npos;
-    const bool restarted = trace.final_state != "succeeded" && trace.setpoints_starved;
-    if (!stalled && !restarted) break;
-    spdlog::warn("{}: goal aborted after a starved {} ({}); running it again", deployment_file.string(),
-                 stalled ? "command stream" : "setpoint stream (tt-ik restarted the feed-forward)", trace.reason);
+    if (trace.final_state == "succeeded") break;
+    const bool stalled = trace.reason.find("no command for") != std::string::npos;
+    if (!stalled && !trace.setpoints_starved && !trace.rig_starved) break;
+    spdlog::warn("{}: goal {} after CPU starvation ({}; {}); running it again", deployment_file.string(),
+                 trace.final_state,
+                 stalled                    ? "command stream stalled"
+                 : trace.setpoints_starved ? "tt-ik restarted the feed-forward after a setpoint gap"
+                                           : "the rig process fell behind real time",
+                 trace.reason);
   }
   return trace;
 }
