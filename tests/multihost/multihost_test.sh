@@ -149,9 +149,10 @@ log "eq. 31 across hosts: $(jq -c '{e: [.trajectories[0] | .samples, .max_error_
 # In sim time the end of the mission's command stream trips the rig's command timeout: reset, then enable.
 ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset before the cut"
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable before the cut"
-# 20 periods outlast the cut (sim time stands still while the rig gets no command); 200 took the planner over
-# its 0.5 s rig timeout to parameterise on a loaded machine, so the goal aborted before the link was cut.
-ctl ttctl goal circle --height 0.5 --periods 20 --wait --timeout 10 >"$work/goal-cut.jsonl" 2>"$work/goal-cut.log" &
+# 50 periods outlast the wait for the cut: the loop runs up to ~10x real time (at real-time priority), and sim
+# time stands still once the rig gets no command. 200 took the planner over its 0.5 s rig timeout to
+# parameterise on a loaded machine, so that goal aborted before the link was cut; 20 once ended before it.
+ctl ttctl goal circle --height 0.5 --periods 50 --wait --timeout 10 >"$work/goal-cut.jsonl" 2>"$work/goal-cut.log" &
 goal_pid=$!
 for _ in $(seq 100); do grep -q '"executing"' "$work/goal-cut.jsonl" && break; sleep 0.1; done
 grep -q '"executing"' "$work/goal-cut.jsonl" || fail "the long goal never executed"
