@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Issue 7, multi-host: three "hosts" as network namespaces (discovery servers, rig, control), joined by a bridge
 # in the servers' namespace, running the multihost profile rendered by deploy/multihost/render.py.
-#   1. the eq. 31 goal (1 period, sim time) runs end to end through tt-mission across the namespaces;
+#   1. the eq. 31 goal (2 periods, sim time, scored after the first) runs end to end through tt-mission across
+#      the namespaces within 5 mm;
 #   2. the rig's link is cut for longer than every deadline and the participant lease: the planner aborts the
 #      running goal, the rig holds and faults; restored, the rig is seen again, still in fault until a reset,
-#      and after a reset the goal succeeds again;
+#      and after a reset and a slow move back to the start eq. 31 succeeds again within 10 mm;
 #   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
 #      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
 # The servers run from their rendered discovery-*.sh scripts, the rig and control hosts' processes from their
-# rendered deployment.json files through tt-launch, as an operator would start them.
+# rendered deployment.json files through tt-launch, as an operator would start them; all at real-time priority.
 # Everything it makes (namespaces, links, processes, work folder) is removed on exit, also on failure.
 # All addresses live inside the namespaces; the caller's namespace gets no interface, route or address.
 # usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (not root, no ip netns)
