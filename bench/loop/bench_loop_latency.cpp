@@ -71,6 +71,8 @@ both with their ratio and the deadline misses. Takes about 15 s; uses DDS domain
   --secure             after the local loop, run the same loop with the `secure` profile (domain D+2) and print
                        both side by side; the keystore is made in the work directory by make-keystore.sh
   --keystore DIR       with --secure: use this keystore (deploy/security/make-keystore.sh DIR) instead
+  --no-pingpong        leave the ping-pong out (its figures print as 0, count 0)
+  --time-base sim      run the loop in sim time (lockstep, as fast as it turns) instead of wall-clock time
 )";
 
 /// The profile a loop run uses: the `local` one from the DDS options, or the secure keystore's, where each
@@ -94,7 +96,9 @@ struct Options {
   fs::path bin_dir;
   tt::dds::DdsOptions dds;
   bool secure{false};
+  bool no_pingpong{false};
   fs::path keystore;  // empty: made in the work directory
+  std::string time_base{"wall"};  // of the loop; the ping-pong is always wall-clock
 };
 
 /// The participant profile of `process` (tt-twin, tt-ik, tt-planner, tt-mission, or the bench's observer).
@@ -339,16 +343,19 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
   // Wakes the loop now and then, so that it sees tt-mission exit even when no sample arrives.
   node.loop().every(50ms, [] {});
   const std::string rate = std::to_string(o.rate_hz);
-  const std::map<std::string, std::string> env{{"TT_TIME_BASE", "wall"}};
+  const std::string& tb = o.time_base;
+  const std::map<std::string, std::string> env{{"TT_TIME_BASE", tb}};
   auto start = [&](const char* name, std::vector<std::string> args) {
     return std::make_unique<ChildProcess>(command(o.bin_dir / name, std::move(args), dds_args(profile, name, domain)), env,
                                           (dir / (std::string(name) + ".log")).string());
   };
   std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> services;
-  services.emplace_back("tt-twin", start("tt-twin", {"--time-base", "wall", "--rate", rate, "--actuator", o.actuator,
+  // In sim time the loop turns in lockstep as fast as the processes answer (no rate, no tick to wait for): its
+  // latency is the three hops and the work alone, the cleanest figure of what a profile costs per turn.
+  services.emplace_back("tt-twin", start("tt-twin", {"--time-base", tb, "--rate", rate, "--actuator", o.actuator,
                                                      "--start", "0,0,0.5"}));
-  services.emplace_back("tt-ik", start("tt-ik", {"--time-base", "wall", "--mode", "dynamic"}));
-  services.emplace_back("tt-planner", start("tt-planner", {"--time-base", "wall", "--rate", rate}));
+  services.emplace_back("tt-ik", start("tt-ik", {"--time-base", tb, "--mode", "dynamic"}));
+  services.emplace_back("tt-planner", start("tt-planner", {"--time-base", tb, "--rate", rate}));
   // tt-mission starts only when the loop is connected: with the secure profile authentication and key
   // exchange take a second or two, and a goal started before tt-ik has the RigDescription is rejected by it and
   // then joined mid-way (a step that faults the twin). Then 1 s more, for the pairs this observer cannot see
@@ -360,7 +367,7 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
   // its next tick, up to one more. tt-mission counts a state later than that as a deadline miss.
   std::snprintf(period, sizeof period, "%.9g", 2.0 / o.rate_hz);
   const auto mission_start = std::chrono::steady_clock::now();
-  auto mission = start("tt-mission", {"--time-base", "wall", "--goals", "eq31", "--periods", std::to_string(o.periods),
+  auto mission = start("tt-mission", {"--time-base", tb, "--goals", "eq31", "--periods", std::to_string(o.periods),
                                       "--control-period", period, "--label", "bench_loop_latency", "--out",
                                       (dir / "summary.json").string()});
   on_started();
@@ -393,6 +400,9 @@ std::pair<nlohmann::json, nlohmann::json> run_loop(const Options& o, const LoopP
   // The four processes' CPU time (all reaped by now) per second of the goal, in % of one core.
   stages["cpu_s"] = children_cpu_s() - cpu_before;
   stages["cpu_percent_of_one_core"] = 100.0 * (children_cpu_s() - cpu_before) / mission_s;
+  // Per loop turn (the chain's count): comparable between time bases and loads.
+  const auto turns = summary["latency_us"].value("count", std::size_t{0});
+  stages["cpu_us_per_turn"] = turns > 0 ? 1e6 * (children_cpu_s() - cpu_before) / static_cast<double>(turns) : 0.0;
   return {summary, stages};
 }
 
@@ -437,8 +447,10 @@ void print_secure(const nlohmann::json& local, const nlohmann::json& local_stage
               diff(local["latency_us"], secure["latency_us"], "p50"), diff(local["latency_us"], secure["latency_us"], "p99"),
               diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p50"),
               diff(local_stages["setpoint_to_command_us"], secure_stages["setpoint_to_command_us"], "p99"));
-  std::printf("  CPU of the four processes [%% of one core over the goal]: local %.0f, secure %.0f\n",
-              local_stages["cpu_percent_of_one_core"].get<double>(), secure_stages["cpu_percent_of_one_core"].get<double>());
+  std::printf("  CPU of the four processes: %% of one core over the goal local %.0f, secure %.0f; per loop turn local %.0f us, "
+              "secure %.0f us\n",
+              local_stages["cpu_percent_of_one_core"].get<double>(), secure_stages["cpu_percent_of_one_core"].get<double>(),
+              local_stages["cpu_us_per_turn"].get<double>(), secure_stages["cpu_us_per_turn"].get<double>());
   if (!local.value("goal_succeeded", true) || !secure.value("goal_succeeded", true))
     std::printf("  goal NOT succeeded in the %s loop (the twin faulted on late commands; figures up to the abort)\n",
                 !local.value("goal_succeeded", true) ? (!secure.value("goal_succeeded", true) ? "local and the secure" : "local")
@@ -476,7 +488,13 @@ int run(const Options& o) {
   nlohmann::json ping, pong, summary, stages, secure_summary, secure_stages;
   std::string error;
   try {
-    if (o.concurrent) {
+    if (o.no_pingpong) {
+      // Only the loop(s): placeholders with count 0 where the ping-pong's figures would be.
+      const nlohmann::json none = stats({});
+      ping = {{"round_trip_us", none}, {"round_trips_over_period", 0}, {"unanswered", 0}, {"timer_overruns", 0}};
+      pong = {{"one_way_us", none}};
+      std::tie(summary, stages) = run_loop(o, local_profile(o), dir, loop_domain, [] {});
+    } else if (o.concurrent) {
       PingPong p;
       std::tie(summary, stages) =
           run_loop(o, local_profile(o), dir, loop_domain, [&] { p = start_pingpong(o, dir, pingpong_domain); });
@@ -511,7 +529,8 @@ int run(const Options& o) {
   const double ratio_p99 = ratio(loop["p99"].get<double>(), one_way["p99"].get<double>());
   const double period_ms = 1e3 / o.rate_hz;
 
-  std::printf("bench_loop_latency: wall clock, %.0f Hz, profile %s, %s twin, %s\n", o.rate_hz, o.dds.profile.c_str(),
+  std::printf("bench_loop_latency: loop in %s time, %.0f Hz, profile %s, %s twin, %s\n", o.time_base.c_str(), o.rate_hz,
+              o.dds.profile.c_str(),
               o.actuator.c_str(), o.concurrent ? "ping-pong during the loop" : "ping-pong before the loop");
   std::printf("  load average %s before, %s after; %.1f s\n", load_before.c_str(), load_after.c_str(), elapsed_s);
   std::printf("  %-34s %9s %9s %9s %8s\n", "latency [us]", "p50", "p99", "max", "count");
@@ -531,7 +550,7 @@ int run(const Options& o) {
               stages["commands_not_acknowledged"].get<std::size_t>(),
               summary.value("rig_state_deadlines_missed", std::size_t{0}));
   if (!summary["trajectories"].empty() && summary["trajectories"][0]["samples"].get<std::size_t>() > 0)
-    std::printf("  eq. 31 tracking in wall time: max error %.3g m, rms %.3g m\n",
+    std::printf("  eq. 31 tracking in %s time: max error %.3g m, rms %.3g m\n", o.time_base.c_str(),
                 summary["trajectories"][0]["max_error_m"].get<double>(), summary["trajectories"][0]["rms_error_m"].get<double>());
   else
     std::printf("  eq. 31 tracking: not scored in wall time (tt-mission pairs truth and setpoints by equal stamps)\n");
@@ -540,6 +559,7 @@ int run(const Options& o) {
 
   if (!o.out.empty()) {
     const nlohmann::json j{{"rate_hz", o.rate_hz},
+                           {"time_base", o.time_base},
                            {"profile", o.dds.profile},
                            {"actuator", o.actuator},
                            {"concurrent", o.concurrent},
@@ -591,11 +611,14 @@ int main(int argc, char** argv) {
     o.periods = static_cast<int>(args.positive("--periods", o.periods));
     o.actuator = args.string("--actuator", o.actuator);
     o.concurrent = args.flag("--concurrent");
+    o.no_pingpong = args.flag("--no-pingpong");
     o.out = args.string("--out", "");
     o.work_dir = args.string("--work-dir", "");
     o.keep = args.flag("--keep");
     o.bin_dir = args.string("--bin-dir", TT_BENCH_BIN_DIR);
     o.keystore = args.string("--keystore", "");
+    o.time_base = args.string("--time-base", o.time_base);
+    if (o.time_base != "wall" && o.time_base != "sim") throw std::invalid_argument("--time-base: expected wall or sim");
     o.secure = args.flag("--secure") || !o.keystore.empty();
     args.finish();
     if (o.actuator != "servo" && o.actuator != "hydraulic")

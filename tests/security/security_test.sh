@@ -94,6 +94,8 @@ case_keystore() {
   for k in discovery liveliness rtps; do
     grep -q "<${k}_protection_kind>ENCRYPT<" "$ks/governance.xml" || fail "governance: $k protection is not ENCRYPT"
   done
+  grep -q '<data_protection_kind>ENCRYPT<' "$ks/governance.xml" && ! grep -q '<data_protection_kind>[^E]' "$ks/governance.xml" ||
+    fail "governance: topic data is not encrypted for every rule"
   # The matrix: exactly one publisher of tt/ik/command (ik), of tt/rig/state only the rig.
   local writers
   writers="$(grep -l '<topic>tt/ik/command</topic>' "$ks"/*/permissions.xml | while read -r f; do
