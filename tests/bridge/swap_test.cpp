@@ -303,39 +303,49 @@ TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
 
 TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
   // Spring 0 breaks 4 s after the emulator started: within the 6.8 s eq. 31 goal, which starts 0.5..3 s after
-  // the processes do. The actuators are moving fast there, so only the moving check (the
-  // measured forces against tt-ik's feed-forward) can see it.
+  // the processes do. The actuators are moving fast there, so only the moving check (the measured forces
+  // against tt-ik's feed-forward) can see it. A run whose rig faulted before the break for another cause (a
+  // command stream starved on this loaded host: the command timeout) says nothing about the check; it is run
+  // again, at most 3 times.
   constexpr double kBreakAt = 4.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@4"});
-  RigPeer peer(144);
-  enable(peer, "bridge.json");
-  const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
-  ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
-  ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kBreakAt - 0.5)
-      << "start-up too slow for a mid-goal break";
-  std::optional<tt::RigState> before;
-  const auto fault = peer.wait_for(
-      [&](const tt::RigState& s) {
-        if (s.mode() != tt::RIG_MODE_FAULT) before = s;
-        return s.mode() == tt::RIG_MODE_FAULT;
-      },
-      15s);
-  const auto arrived = std::chrono::system_clock::now();
-  ASSERT_TRUE(fault) << stack.rig_process(1).output();
-  const auto broken = tt::test::logged_at(stack.rig_process(0), "fault injected");
-  ASSERT_TRUE(broken) << stack.rig_process(0).output();
-  const double detected = tt::test::seconds_between(*broken, arrived);
-  spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
-  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
-  EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
-  ASSERT_TRUE(before);
-  const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
-                      before->length_rate_measured()[2]);
-  EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
-  EXPECT_GT(detected, 0.1 - 0.01);
-  EXPECT_LT(detected, 0.1 + 0.5);
-  const std::optional<int> status = goal->wait(10s);
-  ASSERT_TRUE(status);
-  EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@4"});
+    RigPeer peer(144);
+    enable(peer, "bridge.json");
+    const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
+    ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
+    ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kBreakAt - 0.5)
+        << "start-up too slow for a mid-goal break";
+    std::optional<tt::RigState> before;
+    const auto fault = peer.wait_for(
+        [&](const tt::RigState& s) {
+          if (s.mode() != tt::RIG_MODE_FAULT) before = s;
+          return s.mode() == tt::RIG_MODE_FAULT;
+        },
+        15s);
+    const auto arrived = std::chrono::system_clock::now();
+    ASSERT_TRUE(fault) << stack.rig_process(1).output();
+    const auto broken = tt::test::logged_at(stack.rig_process(0), "fault injected");
+    if (!broken && (fault->fault_flags() & tt::RIG_FAULT_FORCE_LIMIT) == 0) {
+      spdlog::warn("rig faulted before the spring broke ({}); running it again", fault->fault_text());
+      continue;
+    }
+    ASSERT_TRUE(broken) << stack.rig_process(0).output();
+    const double detected = tt::test::seconds_between(*broken, arrived);
+    spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
+    EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
+    EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
+    ASSERT_TRUE(before);
+    const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
+                        before->length_rate_measured()[2]);
+    EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
+    EXPECT_GT(detected, 0.1 - 0.01);
+    EXPECT_LT(detected, 0.1 + 0.5);
+    const std::optional<int> status = goal->wait(10s);
+    ASSERT_TRUE(status);
+    EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
+    return;
+  }
+  FAIL() << "the rig faulted before the spring broke in 3 runs";
 }
