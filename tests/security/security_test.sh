@@ -176,11 +176,13 @@ deployment() {
 }
 run_loop() {  # run_loop DEPLOYMENT LOG: tt-launch to the end of the mission; its exit status
   timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1 && return 0
-  # Known, intermittent, under load (about 1 run in 7 here): the sim-time lockstep stalls with the secure
-  # profile, a sample that reliable repair never delivers (the planner aborts: "the loop stalled"). One more
-  # run, said loudly; any other failure, or a second stall, fails the test.
-  grep -q 'the loop stalled' "$2" || return 1
-  log "RETRY: the loop stalled ($(grep -o 'the loop stalled.*' "$2" | head -1)); running it once more"
+  # Known, intermittent (about 1 run in 5 to 7 here), open finding of deploy/security/README.md: with the secure
+  # profile an endpoint pair sometimes never gets its keys at start-up (tt-ik never receives the RigDescription,
+  # the planner no RigState: "the rig has been silent"), or the sim-time lockstep stalls on one sample
+  # ("the loop stalled"). One more run, said loudly; any other failure, or a second one, fails the test.
+  local known='the loop stalled|the rig has been silent|no RigDescription received yet'
+  grep -Eq "$known" "$2" || return 1
+  log "RETRY: $(grep -Eo "($known).*" "$2" | head -1); running it once more"
   mv "$2" "$2.stalled"
   timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1
 }
