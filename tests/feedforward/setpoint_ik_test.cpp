@@ -184,6 +184,26 @@ TEST(SetpointIk, AStreamThatLosesSetpointsMidMotionContinuesCloseToTheUnbrokenOn
   EXPECT_GT(worst_restarted, 1e-4);
 }
 
+TEST(SetpointIk, ANewGoalThatStartsAtRestAfterAnAbortedOneRestartsAsAFreshStartWould) {
+  // The planner aborts a goal mid-circle, the rig holds, and the next goal starts at rest where the rig is, one
+  // period later in sim time (no stamp gap). Stepping the old motion into it would give commanded rates of
+  // metres per second; the oracle is a SetpointIk that never saw the first goal.
+  SetpointIk ik{paper_servo_model()};
+  int k = 0;
+  for (; k <= 1500; ++k) ASSERT_TRUE(ik.on_setpoint(at(kEpochNs + k * kPeriodNs, circle(k * 2e-3))).accepted()) << k;
+  const CentroidSample held = rest(circle((k - 1) * 2e-3).position + Vec3{0.002, -0.001, 0.0});
+  const SetpointInput next = at(kEpochNs + k * kPeriodNs, held, "after-abort");
+  const SetpointAnswer a = ik.on_setpoint(next);
+  ASSERT_TRUE(a.accepted()) << a.reason_text;
+  EXPECT_TRUE(a.restarted);
+  EXPECT_NE(a.reason_text.find("does not continue"), std::string::npos) << a.reason_text;
+  SetpointIk fresh{paper_servo_model()};
+  const SetpointAnswer f = fresh.on_setpoint(next);
+  ASSERT_TRUE(f.accepted()) << f.reason_text;
+  EXPECT_LT((a.command->length_commanded - f.command->length_commanded).norm(), 1e-12);
+  EXPECT_LT((a.command->length_rate_commanded - f.command->length_rate_commanded).norm(), 1e-12);
+}
+
 TEST(SetpointIk, ASetpointAtTheSameStampWithAnotherCentroidIsNoRepeat) {
   SetpointIk ik{paper_servo_model()};
   const Vec3 r1{0.15, -0.1, 0.62};

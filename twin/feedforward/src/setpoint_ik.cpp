@@ -45,6 +45,19 @@ template <class... Args> std::string format(const char* pattern, Args... args) {
   return buffer;
 }
 
+// Why `next`, dt after `last`, does not continue last's motion (empty if it does). The planner starts a goal at
+// rest where it believes the rig is; after an aborted or faulted goal that is not where the last setpoint was
+// going, and stepping the orientation across that jump gives commanded rates of metres per second. The
+// trapezoidal prediction is exact to dt^3 jerk / 12 (0.1 um at 2 ms and 100 m/s^3).
+std::string discontinuity(const CentroidSample& last, const CentroidSample& next, double dt) {
+  constexpr double kPositionTolerance = 1e-4;  // [m]
+  constexpr double kVelocityTolerance = 1e-2;  // [m/s]
+  const double dr = (next.position - last.position - 0.5 * dt * (last.velocity + next.velocity)).norm();
+  const double dv = (next.velocity - last.velocity - 0.5 * dt * (last.acceleration + next.acceleration)).norm();
+  if (dr <= kPositionTolerance && dv <= kVelocityTolerance) return {};
+  return format("the new goal does not continue the previous one's motion: off by %.3g m, %.3g m/s", dr, dv);
+}
+
 bool finite(const CentroidSample& c) {
   return c.position.allFinite() && c.velocity.allFinite() && c.acceleration.allFinite();
 }
@@ -255,6 +268,9 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
       why = format("gap of %.4f s", static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9);
     } else if (track_->payload_mass != setpoint.payload_mass) {
       why = "payload changed";
+    } else if (out.first_of_goal) {
+      why = discontinuity(track_->last_point.centroid, setpoint.centroid,
+                          static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9);
     }
     if (!why.empty()) {
       out.restarted = true;

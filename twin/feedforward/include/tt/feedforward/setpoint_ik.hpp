@@ -11,8 +11,10 @@
 // Dynamic mode runs step() along consecutive setpoints of a goal, with the time in seconds since the goal's first
 // stamp (so that double precision is not spent on the epoch). A stamp that does not advance, a gap longer than
 // `max_gap`, a change of payload or a rejected setpoint restart it at equilibrium_state() at that setpoint. A new
-// goal id restarts it too unless `continue_across_goals` (the default) and none of the above: then the orientation
-// state carries over, because the platform's motion does (a start at rest there leaves the previous goal's
+// goal id restarts it too unless `continue_across_goals` (the default), none of the above, and its first setpoint
+// continues the previous one's motion (position and velocity within 0.1 mm and 0.01 m/s of the extrapolation; a
+// goal started at rest after an aborted one does not): then the orientation state carries over, because the
+// platform's motion does (a start at rest there leaves the previous goal's
 // orientation oscillation uncompensated: 0.44 mm instead of 3 um on the servo twin, setpoint_ik_twin_test).
 // Quasi-static mode answers each setpoint on its own with quasi_static().
 //
