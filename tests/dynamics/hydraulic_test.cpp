@@ -1,6 +1,7 @@
 // The hydraulic actuator model: holding, settling at the core's statics, valve and chamber physics.
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <gtest/gtest.h>
 #include "tt/core/kinematics.hpp"
@@ -128,8 +129,11 @@ TEST(Hydraulic, StepResponseFollowsTheLinearisedPositionLoop) {
   };
   const double rise_linear = first_time_at(0.9) - first_time_at(0.1);
   const double overshoot_linear = std::exp(-zeta * std::numbers::pi / std::sqrt(1.0 - zeta * zeta));
+  std::printf("rise time %.2f ms (linearised %.2f ms), overshoot %.2f %% (%.2f %%), 2 %% settled at %.1f ms\n",
+              1e3 * (t90 - t10), 1e3 * rise_linear, 100.0 * (peak - step) / step, 100.0 * overshoot_linear,
+              1e3 * settled);
   // The loaded valve (pressure drops of 20-30 bar instead of none) and the oil column move the figures a
-  // little: measured 12.9 ms and 6.4 % against 12.6 ms and 7.0 %.
+  // little: measured 12.9 ms and 6.4 % against 12.7 ms and 7.0 %.
   EXPECT_NEAR(t90 - t10, rise_linear, 0.1 * rise_linear);
   EXPECT_NEAR((peak - step) / step, overshoot_linear, 0.02);
   EXPECT_LT(settled, 0.06);
