@@ -212,10 +212,14 @@ int zero_matrix(SUNMatrix a) {
   return SUNMAT_SUCCESS;
 }
 
+// SUNDIALS' SMCompatible_Dense: b is dense and of a's shape (a is ours, so dense).
+bool compatible(SUNMatrix a, SUNMatrix b) {
+  return SUNMatGetID(b) == SUNMATRIX_DENSE && SUNDenseMatrix_Rows(a) == SUNDenseMatrix_Rows(b) &&
+         SUNDenseMatrix_Columns(a) == SUNDenseMatrix_Columns(b);
+}
+
 int copy_matrix(SUNMatrix a, SUNMatrix b) {
-  if (SUNMatGetID(b) != SUNMATRIX_DENSE || SUNDenseMatrix_Rows(a) != SUNDenseMatrix_Rows(b) ||
-      SUNDenseMatrix_Columns(a) != SUNDenseMatrix_Columns(b))
-    return SUNMAT_ILL_INPUT;
+  if (!compatible(a, b)) return SUNMAT_ILL_INPUT;
   std::copy_n(SUNDenseMatrix_Data(a), SUNDenseMatrix_LData(a), SUNDenseMatrix_Data(b));
   return SUNMAT_SUCCESS;
 }
@@ -235,9 +239,7 @@ int scale_add_identity(double c, SUNMatrix a) {
 
 // A = c A + B
 int scale_add(double c, SUNMatrix a, SUNMatrix b) {
-  if (SUNMatGetID(b) != SUNMATRIX_DENSE || SUNDenseMatrix_Rows(a) != SUNDenseMatrix_Rows(b) ||
-      SUNDenseMatrix_Columns(a) != SUNDenseMatrix_Columns(b))
-    return SUNMAT_ILL_INPUT;
+  if (!compatible(a, b)) return SUNMAT_ILL_INPUT;
   double* ad = SUNDenseMatrix_Data(a);
   const double* bd = SUNDenseMatrix_Data(b);
   const sunindextype n = SUNDenseMatrix_LData(a);
