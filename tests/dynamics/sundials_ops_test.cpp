@@ -189,6 +189,51 @@ TEST_F(SundialsOps, FusedOperationsMatchTheGenericFallbacks) {
   for (int i = 0; i < terms; ++i) expect_identical(yr[i], yc[i]);
 }
 
+// The kernels have separate loops for the 13 states of the rigid and servo models, the 22 of the hydraulic one
+// and any other length; the fixture above runs 22 only.
+TEST(SundialsOpsSizes, LinearSumScaleAndNormMatchSerialAtTheOtherLengths) {
+  SUNContext context{nullptr};
+  ASSERT_EQ(SUNContext_Create(nullptr, &context), 0);
+  std::mt19937 rng{13};
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  for (const sunindextype length : {sunindextype{13}, sunindextype{5}}) {
+    SCOPED_TRACE(testing::Message() << "length " << length);
+    std::array<N_Vector, 3> r{}, c{};  // x, y, z with SUNDIALS' operations and with ours
+    for (int k = 0; k < 3; ++k) {
+      r[k] = N_VNew_Serial(length, context);
+      c[k] = N_VNew_Serial(length, context);
+      use_compiled_vector_ops(c[k]);
+    }
+    auto fill = [&] {
+      for (int k = 0; k < 3; ++k)
+        for (sunindextype i = 0; i < length; ++i) NV_Ith_S(r[k], i) = NV_Ith_S(c[k], i) = value(rng);
+    };
+    auto expect_identical = [&](int k) {
+      for (sunindextype i = 0; i < length; ++i) EXPECT_EQ(NV_Ith_S(r[k], i), NV_Ith_S(c[k], i)) << "element " << i;
+    };
+    for (const auto& [a, b] : coefficient_cases) {
+      fill();
+      N_VLinearSum(a, r[0], b, r[1], r[2]);
+      N_VLinearSum(a, c[0], b, c[1], c[2]);
+      expect_identical(2);
+      N_VLinearSum(a, r[0], b, r[1], r[1]);
+      N_VLinearSum(a, c[0], b, c[1], c[1]);
+      expect_identical(1);
+    }
+    N_VScale(0.7, r[0], r[2]);
+    N_VScale(0.7, c[0], c[2]);
+    expect_identical(2);
+    N_VAbs(r[1], r[1]);
+    N_VAbs(c[1], c[1]);
+    EXPECT_EQ(N_VWrmsNorm(r[0], r[1]), N_VWrmsNorm(c[0], c[1]));
+    for (int k = 0; k < 3; ++k) {
+      N_VDestroy(r[k]);
+      N_VDestroy(c[k]);
+    }
+  }
+  SUNContext_Free(&context);
+}
+
 TEST_F(SundialsOps, DenseMatrixOperationsMatchSunmatrixDense) {
   SUNMatrix ar = SUNDenseMatrix(n, n, context_);
   SUNMatrix ac = SUNDenseMatrix(n, n, context_);
