@@ -78,9 +78,9 @@ void hydraulic_actuators(const Model& model, const State& state, const CommandSa
     if (xv > 0.0) {
       e.flow_a[i] = k_v * (xv * orifice(h.supply_pressure - p_a, dp0));
       e.flow_b[i] = k_v * (xv * orifice(p_b - h.tank_pressure, dp0));
-    } else if (xv < 0.0) {
-      e.flow_a[i] = k_v * -(-xv * orifice(p_a - h.tank_pressure, dp0));
-      e.flow_b[i] = k_v * -(-xv * orifice(h.supply_pressure - p_b, dp0));
+    } else if (xv < 0.0) {  // xv o = -(|xv| o) exactly: the rounding of the unsplit law's -open_n o
+      e.flow_a[i] = k_v * (xv * orifice(p_a - h.tank_pressure, dp0));
+      e.flow_b[i] = k_v * (xv * orifice(h.supply_pressure - p_b, dp0));
     } else {
       e.flow_a[i] = 0.0;
       e.flow_b[i] = 0.0;
