@@ -28,6 +28,7 @@ class CommandSchedule {
   /// From the length l0 at t0 on with a constant rate (the DDS twin's "command for the next interval").
   [[nodiscard]] static CommandSchedule ramp(double t0, const Vec3& length, const Vec3& rate);
   /// A smooth command; breakpoints are times where it or its derivatives jump (the integrator stops there).
+  /// `f` must depend on t alone: a Simulator evaluates it once per t and reuses the value.
   [[nodiscard]] static CommandSchedule function(Function f, std::vector<double> breakpoints = {});
 
   /// The command at t. Where two pieces meet, `piece_probe` (any time strictly inside the wanted piece)
@@ -102,6 +103,7 @@ struct Sample {
 /// All derived outputs at a state.
 [[nodiscard]] Sample make_sample(const Model& model, const State& state, const CommandSample& command);
 
+/// One Simulator per thread: even its const members (command(), sample()) update a cached command.
 class Simulator {
  public:
   /// Throws std::invalid_argument for an invalid model or a non-finite initial state. For the rigid model the
