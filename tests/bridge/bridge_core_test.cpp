@@ -428,3 +428,32 @@ TEST(BridgeCore, ALateStreamIsExtrapolatedAlongItsParabolaForAWhileThenItsTangen
     EXPECT_NEAR(target_of(*out.write, 0), expected, 1.5e-6) << ahead_ms << " ms on";
   }
 }
+
+TEST(BridgeCore, AStreamThatResumesOffItsExtrapolationIsBlendedInNotStepped) {
+  // A stream at 0.1 m/s stops (the target goes on along the tangent), then resumes with a command 5 mm behind
+  // where the tangent got to: the written target starts where it was, reaches the new command's path
+  // kBlendTime later, moving monotonically towards it, never a 5 mm step between two cycles.
+  BridgeCore core(BridgeConfig{});
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  ASSERT_EQ(core.on_request(tt::RIG_REQUEST_ENABLE, t), "");
+  ASSERT_TRUE(core.on_command(command(1, 0.85, 0.1), t));
+  t += 40 * kMs;  // 4 mm along the tangent
+  double before = target_of(*core.cycle(t, t, status_at_rest(++hb, 1)).write, 0);
+  EXPECT_NEAR(before, 0.854, 1.5e-6);
+  ASSERT_TRUE(core.on_command(command(2, 0.849, 0.1), t));  // the path is 5 mm behind: 0.849 now
+  const double step_max = 0.1 * 2e-3 + 0.005 * 2e-3 / tt::bridge::BridgeCore::kBlendTime + 2e-6;
+  for (int k = 0; k <= 20; ++k, t += 2 * kMs) {
+    const double target = target_of(*core.cycle(t, t, status_at_rest(++hb, k % 2)).write, 0);
+    const double path = 0.849 + 0.1 * 2e-3 * k;
+    if (k == 0) {
+      EXPECT_NEAR(target, before, 1.5e-6) << "continuous at the resume";
+    }
+    if (2e-3 * k >= tt::bridge::BridgeCore::kBlendTime) {
+      EXPECT_NEAR(target, path, 1.5e-6) << k;
+    }
+    EXPECT_LE(std::abs(target - before), step_max) << "cycle " << k;
+    before = target;
+  }
+}

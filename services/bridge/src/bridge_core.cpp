@@ -46,6 +46,12 @@ void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::
 
 bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns) {
   if (!lifecycle_.enabled() || !connected_) return false;
+  const std::int64_t for_ns = steady_ns - (late_ns >= 0 && late_ns <= kLateMax ? late_ns : 0);
+  // Where the target stands now on the stream so far (its blend included), to start the new command from.
+  std::optional<Vec3> target_before;
+  if (command_ && command_since_enable_)
+    target_before = extrapolate(*command_, acceleration_, command_for_steady_ns_, steady_ns).first +
+                    blend_offset(steady_ns);
   // The path's acceleration from the rates of this command and the one before (by their stamps), so that a
   // stream that comes late is extrapolated along a parabola rather than a tangent: over a 50 ms gap on eq. 31
   // (~10 m/s^2 along the stroke) the tangent is 12 mm off, the parabola ~1 mm.
@@ -63,7 +69,18 @@ bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t ste
   }
   command_ = command;
   command_steady_ns_ = steady_ns;
-  command_for_steady_ns_ = steady_ns - (late_ns >= 0 && late_ns <= kLateMax ? late_ns : 0);
+  command_for_steady_ns_ = for_ns;
+  // A stream that resumes after a gap, or a command off the extrapolated path, would step the target; the
+  // step is spread over kBlendTime instead (a hydraulic axis answers a step at once and the lightly damped
+  // platform rings). A consistent stream leaves a blend of microns.
+  blend_offset_ = Vec3::Zero();
+  if (target_before) {
+    const Vec3 jump = *target_before - extrapolate(command, acceleration_, for_ns, steady_ns).first;
+    if (jump.allFinite() && jump.cwiseAbs().maxCoeff() <= kBlendMax) {
+      blend_offset_ = jump;
+      blend_start_ns_ = steady_ns;
+    }
+  }
   command_since_enable_ = true;
   return true;
 }
@@ -78,6 +95,7 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
         command_since_enable_ = false;
         command_.reset();
         acceleration_ = Vec3::Zero();
+        blend_offset_ = Vec3::Zero();
         enable_hold_length_ = to_vec(last_state_.length_measured());
       }
       return refused;
@@ -112,6 +130,23 @@ void BridgeCore::on_write_failed(const std::string& error) {
 }
 
 std::string BridgeCore::fault_text() const { return fault_text_; }
+
+std::pair<Vec3, Vec3> BridgeCore::extrapolate(const tt::ActuatorCommand& c, const Vec3& acceleration,
+                                              std::int64_t for_ns, std::int64_t now_ns) {
+  const double age = seconds(now_ns - for_ns);
+  // Second order for the first kAccelerationHold of the extrapolation, then along the tangent it reached: a
+  // parabola held for long would run off faster than the stream could have meant.
+  const double accelerated = std::clamp(age, 0.0, kAccelerationHold);
+  const Vec3 rate = to_vec(c.length_rate_commanded()) + acceleration * accelerated;
+  const Vec3 length = to_vec(c.length_commanded()) + to_vec(c.length_rate_commanded()) * age +
+                      acceleration * (accelerated * (age - 0.5 * accelerated));
+  return {length, rate};
+}
+
+Vec3 BridgeCore::blend_offset(std::int64_t now_ns) const {
+  const double w = 1.0 - seconds(now_ns - blend_start_ns_) / kBlendTime;
+  return w > 0.0 ? Vec3(blend_offset_ * std::min(w, 1.0)) : Vec3(Vec3::Zero());
+}
 
 void BridgeCore::estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force) {
   (void)force;
@@ -284,12 +319,9 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   bool target_finite = true;
   if (lifecycle_.enabled() && command_since_enable_ && command_) {
     const double age = seconds(steady_ns - command_for_steady_ns_);
-    // Second order for the first kAccelerationHold of the extrapolation, then along the tangent it reached: a
-    // parabola held for long would run off faster than the stream could have meant.
-    const double accelerated = std::clamp(age, 0.0, kAccelerationHold);
-    const Vec3 rate_now = to_vec(command_->length_rate_commanded()) + acceleration_ * accelerated;
-    const Vec3 length_now = to_vec(command_->length_commanded()) + to_vec(command_->length_rate_commanded()) * age +
-                            acceleration_ * (accelerated * (age - 0.5 * accelerated));
+    auto [length_now, rate_now] = extrapolate(*command_, acceleration_, command_for_steady_ns_, steady_ns);
+    length_now += blend_offset(steady_ns);
+    if (seconds(steady_ns - blend_start_ns_) < kBlendTime) rate_now -= blend_offset_ / kBlendTime;
     const rig::SafeCommand safe = rig::make_safe(config_.mechanism.actuator, length_now, rate_now);
     const Vec3 ff = to_vec(command_->force_feedforward());
     if (!safe.finite || !ff.allFinite()) {

@@ -88,6 +88,10 @@ class BridgeCore {
   static constexpr double kAccelerationGapMax = 0.05;
   /// How long the extrapolation of a late stream follows the estimated acceleration [s].
   static constexpr double kAccelerationHold = 0.05;
+  /// A new command's step off the target so far is spread over this [s] ...
+  static constexpr double kBlendTime = 0.03;
+  /// ... when it is at most this large (a larger one is no hiccup of the stream: taken as it comes) [m].
+  static constexpr double kBlendMax = 0.02;
   /// A lifecycle request from tt/rig/control; returns a refusal message or "".
   std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
 
@@ -130,6 +134,11 @@ class BridgeCore {
 
  private:
   void raise(std::uint32_t bits, const std::string& cause, const std::string& reason);
+  /// Length and rate of command `c` (for steady instant `for_ns`) at `now_ns`, along its parabola.
+  static std::pair<Vec3, Vec3> extrapolate(const tt::ActuatorCommand& c, const Vec3& acceleration,
+                                           std::int64_t for_ns, std::int64_t now_ns);
+  /// What is left at `now_ns` of the step a new command made, decaying linearly over kBlendTime.
+  [[nodiscard]] Vec3 blend_offset(std::int64_t now_ns) const;
   void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
   modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
 
@@ -144,6 +153,8 @@ class BridgeCore {
   std::int64_t command_steady_ns_{0};      ///< when the latest command arrived (the timeout counts from here)
   std::int64_t command_for_steady_ns_{0};  ///< the instant it is for, on the steady clock
   Vec3 acceleration_{Vec3::Zero()};         ///< d(rate)/dt between the latest two commands [m/s^2]
+  Vec3 blend_offset_{Vec3::Zero()};         ///< the step the latest command made, at blend_start_ns_ [m]
+  std::int64_t blend_start_ns_{0};
   bool command_since_enable_{false};
   std::uint64_t last_command_seq_{0};
   bool clamped_{false};
