@@ -14,8 +14,8 @@
 // goal id restarts it too unless `continue_across_goals` (the default), none of the above, and its first setpoint
 // continues the previous one's motion (position and velocity within 0.1 mm and 0.01 m/s of the extrapolation; a
 // goal started at rest after an aborted one does not): then the orientation state carries over, because the
-// platform's motion does (a start at rest there leaves the previous goal's
-// orientation oscillation uncompensated: 0.44 mm instead of 3 um on the servo twin, setpoint_ik_twin_test).
+// platform's motion does (a start at rest there leaves the previous goal's orientation oscillation uncompensated:
+// 0.44 mm instead of 5 um on the servo twin's second goal, setpoint_ik_twin_test).
 // Quasi-static mode answers each setpoint on its own with quasi_static().
 //
 // A repeat of the last accepted setpoint (same goal, stamp, payload and centroid: the planner re-sends a setpoint
