@@ -157,31 +157,37 @@ TEST(SetpointIk, AStreamThatLosesSetpointsMidMotionContinuesCloseToTheUnbrokenOn
   // Under load (wall time) or on a lossy link setpoints go missing for tens of milliseconds mid-motion. The
   // default max_gap integrates the orientation across such a gap; the oracle is the unbroken stream. A restart
   // at rest there (max_gap 10 ms) leaves the orientation oscillation uncompensated: it must differ visibly.
-  SetpointIk unbroken{paper_servo_model()};
-  SetpointIk broken{paper_servo_model()};
-  SetpointIk restarting{paper_servo_model(), {.max_gap = 0.01}};
-  double worst_continued = 0.0, worst_restarted = 0.0;
-  for (int k = 0; k <= 2500; ++k) {
-    const SetpointInput sp = at(kEpochNs + k * kPeriodNs, circle(k * 2e-3));
-    const SetpointAnswer u = unbroken.on_setpoint(sp);
-    ASSERT_TRUE(u.accepted()) << k << ": " << u.reason_text;
-    if (k > 1500 && k <= 1540) continue;  // 80 ms lost at full speed
-    const SetpointAnswer b = broken.on_setpoint(sp);
-    const SetpointAnswer r = restarting.on_setpoint(sp);
-    ASSERT_TRUE(b.accepted()) << k << ": " << b.reason_text;
-    if (k > 0) {
-      EXPECT_FALSE(b.restarted) << k;
+  struct Case {
+    int lost;          // setpoints lost at full speed
+    double bound;      // on the commanded lengths' distance from the unbroken stream's [m]
+  };
+  for (const Case c : {Case{40, 1e-6}, Case{100, 1e-4}}) {
+    SetpointIk unbroken{paper_servo_model()};
+    SetpointIk broken{paper_servo_model()};
+    SetpointIk restarting{paper_servo_model(), {.max_gap = 0.01}};
+    double worst_continued = 0.0, worst_restarted = 0.0;
+    for (int k = 0; k <= 2500; ++k) {
+      const SetpointInput sp = at(kEpochNs + k * kPeriodNs, circle(k * 2e-3));
+      const SetpointAnswer u = unbroken.on_setpoint(sp);
+      ASSERT_TRUE(u.accepted()) << k << ": " << u.reason_text;
+      if (k > 1500 && k <= 1500 + c.lost) continue;
+      const SetpointAnswer b = broken.on_setpoint(sp);
+      const SetpointAnswer r = restarting.on_setpoint(sp);
+      ASSERT_TRUE(b.accepted()) << k << ": " << b.reason_text;
+      if (k > 0) {
+        EXPECT_FALSE(b.restarted) << k;
+      }
+      if (k > 1500) {
+        worst_continued = std::max(worst_continued, (b.command->length_commanded - u.command->length_commanded).norm());
+        if (r.accepted())
+          worst_restarted = std::max(worst_restarted, (r.command->length_commanded - u.command->length_commanded).norm());
+      }
     }
-    if (k > 1540) {
-      worst_continued = std::max(worst_continued, (b.command->length_commanded - u.command->length_commanded).norm());
-      if (r.accepted())
-        worst_restarted = std::max(worst_restarted, (r.command->length_commanded - u.command->length_commanded).norm());
-    }
+    std::printf("after %d ms lost: continued |dl_cmd| <= %.3g m, restarted at rest %.3g m\n", 2 * c.lost,
+                worst_continued, worst_restarted);
+    EXPECT_LT(worst_continued, c.bound) << c.lost;
+    EXPECT_GT(worst_restarted, 1e-3) << c.lost;
   }
-  std::printf("after an 80 ms gap: continued |dl_cmd| <= %.3g m, restarted at rest %.3g m\n", worst_continued,
-              worst_restarted);
-  EXPECT_LT(worst_continued, 1e-6);
-  EXPECT_GT(worst_restarted, 1e-4);
 }
 
 TEST(SetpointIk, ANewGoalThatStartsAtRestAfterAnAbortedOneRestartsAsAFreshStartWould) {

@@ -20,7 +20,7 @@ the verdict changes, at the start of a goal, and every 0.2 s of stamps.
                           quasi-static: the static equilibrium at each centroid (closed form when unloaded,
                           loaded statics with a payload or gravity)
   --payload KG            mass carried at the centroid besides the description's and each setpoint's (default 0)
-  --max-gap S             a longer gap between setpoint stamps restarts the feed-forward at rest (default 0.1)
+  --max-gap S             a longer gap between setpoint stamps restarts the feed-forward at rest (default 0.25)
   --time-base wall|sim    default: $TT_TIME_BASE, else wall
 )";
 

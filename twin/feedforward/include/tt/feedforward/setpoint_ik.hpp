@@ -81,10 +81,10 @@ enum class IkReason {
 struct SetpointIkOptions {
   IkMode mode{IkMode::dynamic};
   /// A longer gap between consecutive stamps restarts the feed-forward at rest [s]. Shorter gaps (setpoints
-  /// lost on a loaded host or link) are integrated across: after 80 ms lost mid-circle the commands stay within
-  /// 0.4 um of the unbroken stream's, where a restart at rest is 11 mm off (setpoint_ik_test). Half the rig's
-  /// command timeout: a longer silence has faulted a moving rig anyway.
-  double max_gap{0.100};
+  /// lost on a loaded host or link) are integrated across: 80 ms lost mid-circle leave the commands within 0.4 um
+  /// of the unbroken stream's, 200 ms within 42 um, where a restart at rest is 11 mm off (setpoint_ik_test). Just
+  /// over the rig's command timeout (0.2 s): any silence a moving rig survives is integrated across.
+  double max_gap{0.25};
   /// Accepted setpoints are reported at least this far apart in stamp time, besides changes and starts [s].
   double report_period{0.2};
   /// RK4 substep of the orientation integration between setpoints [s].
