@@ -150,8 +150,10 @@ TEST(IkProcess, NanAndOutOfStrokeSetpointsGetTheirReasonAndNoCommand) {
   const std::uint64_t nan_seq = ik.send(kStartNs + kPeriodNs, nan);
   const std::uint64_t far_seq = ik.send(kStartNs + 2 * kPeriodNs, rest({0.0, 0.0, 1.3}));
   const std::uint64_t back_seq = ik.send(kStartNs + 3 * kPeriodNs, rest(kHome));
-  ASSERT_TRUE(ik.collect_until([&] { return ik.commands.contains(back_seq) && ik.statuses.contains(far_seq); }, 10s))
-      << ik.child().output();
+  // The command and the status of a setpoint travel on two topics: wait for both.
+  ASSERT_TRUE(ik.collect_until([&] {
+    return ik.commands.contains(back_seq) && ik.statuses.contains(far_seq) && ik.statuses.contains(back_seq);
+  }, 10s)) << ik.child().output();
 
   ASSERT_TRUE(ik.statuses.contains(nan_seq));
   EXPECT_FALSE(ik.statuses[nan_seq].accepted());
