@@ -147,7 +147,7 @@ jq -e '.trajectories[0].name == "eq31" and .trajectories[0].samples > 100' "$wor
 log "eq. 31 across hosts: $(jq -c '{e: [.trajectories[0] | .samples, .max_error_m, .rms_error_m], latency_us}' "$work/summary.json")"
 
 # --- 2. cut link ---------------------------------------------------------------------------------------------
-# In sim time the end of the mission's command stream trips the rig's command timeout: reset, then enable.
+# The rig stays enabled after a goal; reset and enable anyway, as an operator starting a session would.
 ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset before the cut"
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable before the cut"
 # 50 periods outlast the wait for the cut: the loop runs up to ~10x real time (at real-time priority), and sim

@@ -333,6 +333,8 @@ class TwinNode {
       std::snprintf(reason, sizeof reason, "no command for %.3f s while moving (timeout %.3f s)", since, options_.command_timeout);
       fault(rig::fault::command_timeout, reason);
       publish_state();
+    } else if (since > options_.command_timeout && !last_rate_.isZero()) {
+      hold();  // a stream that ended at rest: its residual rate (the settling sway) is not ramped on for ever
     }
   }
 

@@ -319,7 +319,12 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   bool target_finite = true;
   if (lifecycle_.enabled() && command_since_enable_ && command_) {
     const double age = seconds(steady_ns - command_for_steady_ns_);
-    auto [length_now, rate_now] = extrapolate(*command_, acceleration_, command_for_steady_ns_, steady_ns);
+    // A stream that stopped at rest (no timeout fault) holds where its extrapolation is at the command timeout:
+    // its residual rate (the feed-forward's settling sway) is not ramped on for ever.
+    const std::int64_t until_ns =
+        std::min(steady_ns, command_for_steady_ns_ + static_cast<std::int64_t>(config_.command_timeout * 1e9));
+    auto [length_now, rate_now] = extrapolate(*command_, acceleration_, command_for_steady_ns_, until_ns);
+    if (until_ns < steady_ns) rate_now.setZero();
     length_now += blend_offset(steady_ns);
     if (seconds(steady_ns - blend_start_ns_) < kBlendTime) rate_now -= blend_offset_ / kBlendTime;
     const rig::SafeCommand safe = rig::make_safe(config_.mechanism.actuator, length_now, rate_now);

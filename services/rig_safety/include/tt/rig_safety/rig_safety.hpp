@@ -58,9 +58,10 @@ struct SafeCommand {
 [[nodiscard]] inline bool command_timed_out(bool last_moving, double seconds_since_last, double timeout) {
   return last_moving && seconds_since_last > timeout;
 }
-/// [m/s]: a command with a larger |rate| still moves. A stream that stops below it drifts less than 1 mm/s
-/// (0.2 mm over a 0.2 s timeout): the feed-forward's last command of a goal still follows the platform's
-/// settling sway (measured up to about 1e-4 m/s), and that is no motion to fault on.
-inline constexpr double kMovingRate = 1e-3;
+/// [m/s]: a command with a larger |rate| still moves. A stream that stops below it drifts less than 1 mm over
+/// a 0.2 s timeout, after which the rig holds: the feed-forward's last command of a goal still follows the
+/// platform's settling sway (1.3e-3 m/s after the paper's eq. 31 in sim time, which faulted the rig after every
+/// goal at the former 1e-3), and that is no motion to fault on.
+inline constexpr double kMovingRate = 5e-3;
 
 }  // namespace tt::rig
