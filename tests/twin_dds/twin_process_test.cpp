@@ -294,8 +294,14 @@ TEST(TwinProcess, CommandsStoppingWhileMovingFaultWithinTheTimeoutAndOnlyResetCl
   twin.control(tt::RIG_REQUEST_ENABLE);
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ENABLED));
 
-  // A stream that ends at rest is no fault, however long the silence.
+  // A stream that ends at rest is no fault, however long the silence; nor one whose last command still
+  // follows the platform's settling sway (tt-ik's last command after eq. 31 has 1.3e-3 m/s).
   ASSERT_TRUE(twin.step(0.1, start.hold, Vec3::Zero()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(3 * kTimeout * 1000)));
+  twin.poll();
+  EXPECT_EQ(twin.state->mode(), tt::RIG_MODE_ENABLED) << twin.state->fault_text();
+  const std::uint64_t swaying = twin.command(0.15, start.hold, Vec3(0.002, -0.002, 0.001));
+  ASSERT_TRUE(twin.wait_state([&](const tt::RigState& s) { return s.last_command_seq() == swaying; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(3 * kTimeout * 1000)));
   twin.poll();
   EXPECT_EQ(twin.state->mode(), tt::RIG_MODE_ENABLED) << twin.state->fault_text();
