@@ -5,12 +5,11 @@
 #include <cstdlib>
 #include <cstring>
 
-#include <pthread.h>
-#include <sched.h>
 #include <spdlog/logger.h>
 
 #include "bridge_node.hpp"
 #include "tt/cli/args.hpp"
+#include "tt/cli/realtime.hpp"
 #include "tt/core/mechanism_file.hpp"
 
 namespace {
@@ -45,17 +44,6 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --realtime PRIO         run under SCHED_FIFO at PRIO (1..99), as on a rig computer (systemd's
                           CPUSchedulingPolicy=fifo); needs root or CAP_SYS_NICE (refused: a warning)
 )";
-
-/// SCHED_FIFO for the calling thread, inherited by every thread created after it (the cycle and DDS's). A
-/// refusal is not fatal: the bridge still works, only its cycle may be starved on a loaded host.
-void set_realtime(int priority, spdlog::logger& log) {
-  sched_param param{};
-  param.sched_priority = priority;
-  if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
-    log.warn("--realtime {}: SCHED_FIFO refused ({}); running at normal priority", priority, std::strerror(err));
-  else
-    log.info("under SCHED_FIFO priority {}", priority);
-}
 
 }  // namespace
 
@@ -111,7 +99,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--realtime: must be an integer priority in 1..99");
     args.finish();
 
-    if (realtime != 0) set_realtime(static_cast<int>(realtime), *ctx.log);
+    if (realtime != 0) tt::cli::set_realtime(static_cast<int>(realtime), *ctx.log, "the bridge");
     tt::dds::Node node{{.name = "tt-bridge", .dds = ctx.dds, .time_base = base}};
     tt::bridge::BridgeNode bridge(node, options);
     node.run();

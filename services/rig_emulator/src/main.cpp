@@ -4,8 +4,6 @@
 
 #include <atomic>
 #include <cstring>
-#include <pthread.h>
-#include <sched.h>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -15,6 +13,7 @@
 #include "controller.hpp"
 #include "server.hpp"
 #include "tt/cli/args.hpp"
+#include "tt/cli/realtime.hpp"
 #include "tt/core/mechanism_file.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dds/shutdown.hpp"
@@ -42,17 +41,6 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
                       real servo controller's firmware runs on its own CPU; needs root or CAP_SYS_NICE (refused:
                       a warning, and the emulator runs at normal priority)
 )";
-
-/// SCHED_FIFO for the calling thread, inherited by the threads it creates. A refusal is not fatal: the
-/// emulator still works, only its timing suffers on a loaded host, which the warning says.
-void set_realtime(int priority, spdlog::logger& log) {
-  sched_param param{};
-  param.sched_priority = priority;
-  if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
-    log.warn("--realtime {}: SCHED_FIFO refused ({}); running at normal priority", priority, std::strerror(err));
-  else
-    log.info("controller cycle and Modbus server under SCHED_FIFO priority {}", priority);
-}
 
 tt::Vec3 parse_vec3(const std::string& name, const std::string& text) {
   std::istringstream in(text);
@@ -99,7 +87,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--realtime: must be an integer priority in 1..99");
     args.finish();
 
-    if (realtime != 0) set_realtime(static_cast<int>(realtime), *ctx.log);
+    if (realtime != 0) tt::cli::set_realtime(static_cast<int>(realtime), *ctx.log, "controller cycle and Modbus server");
     tt::rig_emulator::Controller emulated(controller);
     for (const auto& f : server.faults) ctx.log->info("scheduled fault: {}", f.text);
     std::atomic<bool> stop{false};
