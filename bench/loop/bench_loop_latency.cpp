@@ -38,6 +38,7 @@
 #include <spdlog/spdlog.h>
 
 #include "child_process.hpp"
+#include "latency_stats.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
@@ -188,19 +189,6 @@ std::size_t clean_shm(const std::set<std::string>& before) {
   return removed;
 }
 
-/// p50, p99, max by the nearest-rank rule of tt-mission's scorecard.
-nlohmann::json stats(std::vector<double> v_us) {
-  nlohmann::json j{{"count", v_us.size()}, {"p50", 0.0}, {"p99", 0.0}, {"max", 0.0}};
-  if (v_us.empty()) return j;
-  std::sort(v_us.begin(), v_us.end());
-  const auto at = [&](double q) {
-    return v_us[std::min(v_us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v_us.size())))];
-  };
-  j["p50"] = at(0.50);
-  j["p99"] = at(0.99);
-  j["max"] = v_us.back();
-  return j;
-}
 
 /// Watches the loop's topics in its own participant and splits setpoint -> command -> state into its two
 /// stages, from the same source timestamps tt-mission uses: setpoint -> command is a DDS hop plus tt-ik's
@@ -260,9 +248,9 @@ class StageObserver {
                                     [&](double us) { return us > period_us; });
     return {{"setpoint_to_command_over_period", over},
             {"commands_not_acknowledged", command_.size() - command_to_state_us_.size()},
-            {"setpoint_to_command_us", stats(setpoint_to_command_us_)},
-            {"command_to_state_us", stats(command_to_state_us_)},
-            {"setpoint_to_state_us", stats(chain_us_)}};
+            {"setpoint_to_command_us", tt::bench::latency_stats(setpoint_to_command_us_)},
+            {"command_to_state_us", tt::bench::latency_stats(command_to_state_us_)},
+            {"setpoint_to_state_us", tt::bench::latency_stats(chain_us_)}};
   }
 
  private:
@@ -490,7 +478,7 @@ int run(const Options& o) {
   try {
     if (o.no_pingpong) {
       // Only the loop(s): placeholders with count 0 where the ping-pong's figures would be.
-      const nlohmann::json none = stats({});
+      const nlohmann::json none = tt::bench::latency_stats({});
       ping = {{"round_trip_us", none}, {"round_trips_over_period", 0}, {"unanswered", 0}, {"timer_overruns", 0}};
       pong = {{"one_way_us", none}};
       std::tie(summary, stages) = run_loop(o, local_profile(o), dir, loop_domain, [] {});

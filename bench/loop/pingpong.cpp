@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "latency_stats.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/dds/clock.hpp"
 #include "tt/dds/node.hpp"
@@ -66,19 +67,6 @@ struct Options {
   }
 };
 
-/// p50, p99 and max by the nearest-rank rule tt-mission's scorecard uses, so both figures compare.
-nlohmann::json stats(std::vector<double> v_us) {
-  nlohmann::json j{{"count", v_us.size()}, {"p50", 0.0}, {"p99", 0.0}, {"max", 0.0}};
-  if (v_us.empty()) return j;
-  std::sort(v_us.begin(), v_us.end());
-  const auto at = [&](double q) {
-    return v_us[std::min(v_us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v_us.size())))];
-  };
-  j["p50"] = at(0.50);
-  j["p99"] = at(0.99);
-  j["max"] = v_us.back();
-  return j;
-}
 
 void write_json(const std::string& path, const nlohmann::json& j) {
   if (path.empty()) {
@@ -142,7 +130,7 @@ int run_ping(tt::dds::Node& node, const Options& o) {
                    {"unanswered", written - answered},
                    {"round_trips_over_period", late},
                    {"timer_overruns", node.loop().overruns()},
-                   {"round_trip_us", stats(std::move(round_trip_us))}};
+                   {"round_trip_us", tt::bench::latency_stats(std::move(round_trip_us))}};
   write_json(o.out, j);
   if (written < o.total_pings() || answered < written) {
     node.log().error("{} of {} pings written, {} answered", written, o.total_pings(), answered);
@@ -175,7 +163,7 @@ int run_pong(tt::dds::Node& node, const Options& o) {
   node.run();
   // Let the last answers be acknowledged before the writer goes away.
   pongs.wait_for_acknowledgments(std::chrono::milliseconds(500));
-  write_json(o.out, {{"role", "pong"}, {"last_ping_seq", last_seq}, {"one_way_us", stats(std::move(one_way_us))}});
+  write_json(o.out, {{"role", "pong"}, {"last_ping_seq", last_seq}, {"one_way_us", tt::bench::latency_stats(std::move(one_way_us))}});
   return 0;
 }
 
