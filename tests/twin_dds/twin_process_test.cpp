@@ -312,6 +312,32 @@ TEST(TwinProcess, CommandsStoppingWhileMovingFaultWithinTheTimeoutAndOnlyResetCl
   const auto sent = SteadyClock::now();
   ASSERT_TRUE(twin.wait_state([](const tt::RigState& s) { return s.mode() == tt::RIG_MODE_FAULT; }, 3s));
   const double after = std::chrono::duration<double>(SteadyClock::now() - sent).count();
+
+  // The swaying stream's rate was zeroed at the timeout, while the twin's clock stood at 0.15 s: from there
+  // to the next command (0.2 s) the twin held the length instead of ramping the sway on. Oracle: the same
+  // calls on an offline Simulator, with and without the hold (the clock stands still in sim time, so every
+  // state since carries stamp 0.2 and the lengths integrated up to it).
+  {
+    const Vec3 sway(0.002, -0.002, 0.001);
+    auto offline_length = [&](bool held) {
+      tt::dynamics::Simulator sim(model, start.state, tt::dynamics::CommandSchedule::constant(start.hold));
+      EXPECT_TRUE(sim.advance_to(static_cast<double>(to_ns(0.1)) * 1e-9).ok());
+      sim.set_command(start.hold, Vec3::Zero());
+      EXPECT_TRUE(sim.advance_to(static_cast<double>(to_ns(0.15)) * 1e-9).ok());
+      sim.set_command(start.hold, sway);
+      if (held) sim.set_command(sim.command().length, Vec3::Zero());
+      EXPECT_TRUE(sim.advance_to(static_cast<double>(to_ns(0.2)) * 1e-9).ok());
+      return Vec3(sim.sample().length);
+    };
+    const Vec3 l_held = offline_length(true), l_ramped = offline_length(false);
+    ASSERT_EQ(twin.state->header().stamp_ns(), to_ns(0.2));
+    const Vec3 l_twin = to_eigen(twin.state->length_measured());
+    EXPECT_LT(max_abs(l_twin - l_held), 1e-9) << "held " << l_held.transpose() << ", twin " << l_twin.transpose();
+    // The check has teeth: ramping the sway on for those 50 ms would have moved the actuators measurably.
+    EXPECT_GT(max_abs(l_ramped - l_held), 1e-5) << "ramped " << l_ramped.transpose();
+    std::printf("sway held at the timeout: twin %.2e m from the held run, %.2e m from the ramped one\n",
+                max_abs(l_twin - l_held), max_abs(l_twin - l_ramped));
+  }
   EXPECT_GE(after, kTimeout);
   EXPECT_LE(after, kTimeout + 0.15);  // the watchdog runs every 10 ms; DDS and scheduling add the rest
   EXPECT_TRUE(twin.state->fault_flags() & tt::RIG_FAULT_COMMAND_TIMEOUT) << twin.state->fault_flags();
