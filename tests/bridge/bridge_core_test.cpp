@@ -130,6 +130,36 @@ TEST(BridgeCore, CommandTimeoutFaultsOnlyWhenTheLastCommandMoves) {
   EXPECT_FALSE(core.on_command(command(3, 0.85, 0.0), t));
 }
 
+TEST(BridgeCore, AStreamEndingBelowTheMovingRateIsHeldWhereItsRampIsAtTheTimeout) {
+  // The feed-forward's last command after a goal follows the settling sway (1.3e-3 m/s after eq. 31): no
+  // fault, and the residual rate is not ramped on for ever: the target stops where the command's ramp is at
+  // the timeout, l + rate * timeout, with a zero rate target.
+  BridgeConfig config;
+  config.command_timeout = 0.05;
+  BridgeCore core(config);
+  std::int64_t t = 0;
+  std::uint16_t hb = 0;
+  run(core, t, hb, 10 * kMs);
+  core.on_request(tt::RIG_REQUEST_ENABLE, t);
+  constexpr double kLength = 0.85, kSway = 2e-3;
+  ASSERT_LT(kSway, tt::rig::kMovingRate);
+  core.on_command(command(1, kLength, kSway), t);
+  const std::int64_t sent = t;
+  auto out = run(core, t, hb, 20 * kMs);
+  ASSERT_TRUE(out.write);
+  for (int i = 0; i < 3; ++i)  // still ramping before the timeout (the count is 1 um)
+    EXPECT_NEAR(target_of(*out.write, i), kLength + kSway * static_cast<double>(t - 2 * kMs - sent) * 1e-9, 1.5e-6);
+  out = run(core, t, hb, 500 * kMs);
+  EXPECT_EQ(out.state->mode(), tt::RIG_MODE_ENABLED) << out.state->fault_text();
+  ASSERT_TRUE(out.write);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(target_of(*out.write, i), kLength + kSway * config.command_timeout, 1.5e-6)
+        << "ramped on it would be at " << kLength + kSway * 0.52;
+    EXPECT_EQ(mm::get_i32(*out.write, mm::kCommandBase + i * mm::kCommandStride + mm::kCmdTargetRate), 0);
+    EXPECT_EQ(control_of(*out.write, i), mm::kControlEnable);
+  }
+}
+
 TEST(BridgeCore, ConnectionLossFaultsAndOnlyResetLeavesIt) {
   BridgeCore core(BridgeConfig{});
   std::int64_t t = 0;
