@@ -43,8 +43,25 @@ Node::~Node() {
 }
 
 void Node::set_mode(tt::ProcessMode mode) {
-  std::lock_guard lock{health_mutex_};
-  health_.mode(mode);
+  bool changed = false;
+  {
+    std::lock_guard lock{health_mutex_};
+    changed = health_.mode() != mode;
+    health_.mode(mode);
+  }
+  if (changed) publish_health();
+}
+
+void Node::set_mode(tt::ProcessMode mode, std::string reason) {
+  bool changed = false;
+  {
+    std::lock_guard lock{health_mutex_};
+    changed = health_.mode() != mode || health_.last_error() != reason;
+    health_.mode(mode);
+    health_.last_error_stamp_ns(reason.empty() ? 0 : clock_.now_ns());
+    health_.last_error(std::move(reason));
+  }
+  if (changed) publish_health();
 }
 
 void Node::report_error(std::string error) {
@@ -65,8 +82,9 @@ void Node::publish_health() {
 void Node::run() {
   {
     std::lock_guard lock{health_mutex_};
-    if (health_.mode() == tt::PROCESS_MODE_STARTING) health_.mode(tt::PROCESS_MODE_RUNNING);
+    if (options_.running_on_run && health_.mode() == tt::PROCESS_MODE_STARTING) health_.mode(tt::PROCESS_MODE_RUNNING);
   }
+  publish_health();  // peers learn the mode now, not a health period later
   logger_->info("running");
   loop_.run();
   const int signal_number = shutdown().signal_number();

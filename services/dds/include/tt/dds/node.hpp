@@ -40,6 +40,10 @@ struct NodeOptions {
   TimeBase time_base{TimeBase::wall};
   /// Health is written at this period on the steady clock; zero: no Health writer.
   std::chrono::milliseconds health_period{1000};
+  /// run() reports RUNNING. False: the node stays STARTING until the service calls set_mode(RUNNING), for a
+  /// service that cannot serve before an input arrives (tt-ik before the rig description), so that its peers
+  /// can tell "alive" from "ready".
+  bool running_on_run{true};
 };
 
 class Node {
@@ -59,8 +63,12 @@ class Node {
   [[nodiscard]] Clock& clock() noexcept { return clock_; }
   [[nodiscard]] ShutdownSignal& shutdown() noexcept { return ShutdownSignal::instance(); }
 
-  /// Mode reported in Health (RUNNING once run() starts, unless set otherwise).
+  /// Mode reported in Health (RUNNING once run() starts, unless set otherwise or running_on_run is false).
+  /// A change of mode is published at once, not at the next health period.
   void set_mode(tt::ProcessMode mode);
+  /// set_mode(mode), with Health.last_error replaced by `reason` (empty: cleared); e.g. STARTING, "waiting for
+  /// the rig description". Logs nothing: the caller says what it wants logged.
+  void set_mode(tt::ProcessMode mode, std::string reason);
   /// Logs `error` and reports it in Health.last_error (mode DEGRADED unless FAILED already).
   void report_error(std::string error);
 
