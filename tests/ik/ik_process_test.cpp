@@ -1,4 +1,4 @@
-// tt-ik as a real process over the `local` profile, each test in its own domain (80..89). The test plays planner
+// tt-ik as a real process over the `local` profile, each test in its own domain (80..89, 170). The test plays planner
 // and rig: it publishes a RigDescription (the servo paper rig) and Setpoints, and reads tt-ik's ActuatorCommands
 // and IkStatuses. Commands are compared with the core's offline answer (tt::feedforward::SetpointIk on the same
 // description). Every wait is bounded; the child is killed if a test ends early.
@@ -26,6 +26,7 @@
 #include "tt/dds/participant.hpp"
 #include "tt/feedforward/setpoint_ik.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/IkStatusPubSubTypes.h"
 #include "tt/msgs/RigDescriptionPubSubTypes.h"
 #include "tt/msgs/SetpointPubSubTypes.h"
@@ -234,6 +235,62 @@ TEST(IkProcess, BeforeAnyRigDescriptionEverySetpointIsAnsweredNoDescription) {
   // Give a stray command the time to arrive before concluding there is none.
   ik.collect_until([] { return false; }, 300ms);
   EXPECT_TRUE(ik.commands.empty());
+  EXPECT_TRUE(exited_with(ik.child().stop(), 0)) << ik.child().output();
+}
+
+// tt-planner accepts goals only while tt-ik says RUNNING on tt/health: so tt-ik must not say it before it can
+// serve a setpoint. A description it refuses leaves it STARTING, saying why; a valid one makes it RUNNING.
+TEST(IkProcess, HealthSaysStartingUntilAValidRigDescriptionThenRunning) {
+  IkUnderTest ik{170};
+  tt::dds::Participant watcher({.profile_file = TT_LOCAL_PROFILE, .profile = "tt_local", .domain_id = 170},
+                               "ik-health-watcher");
+  tt::dds::Reader<tt::HealthPubSubType> health(watcher, std::string(tt::topics::kHealth));
+  std::vector<tt::Health> samples;
+  const auto watch_for = [&](const std::function<bool(const tt::Health&)>& done, std::chrono::milliseconds timeout) {
+    const auto deadline = SteadyClock::now() + timeout;
+    for (;;) {
+      bool hit = false;
+      health.take_all([&](const tt::Health& h, const auto&) {
+        if (h.process_name() != "tt-ik") return;
+        samples.push_back(h);
+        hit = hit || done(h);
+      });
+      if (hit) return true;
+      if (SteadyClock::now() >= deadline) return false;
+      std::this_thread::sleep_for(5ms);
+    }
+  };
+  ASSERT_TRUE(ik.connected()) << ik.child().output();
+  // Health comes every second: two periods without a description, all of them STARTING and saying why.
+  watch_for([](const tt::Health&) { return false; }, 2500ms);
+  ASSERT_GE(samples.size(), 2u) << ik.child().output();
+  for (const tt::Health& h : samples) {
+    EXPECT_TRUE(h.alive());
+    EXPECT_EQ(h.mode(), tt::PROCESS_MODE_STARTING);
+    EXPECT_EQ(h.last_error(), "waiting for the rig description");
+  }
+
+  // A hydraulic rig without valve and cylinder parameters: tt-ik refuses it and stays STARTING, saying so.
+  tt::RigDescription refused = servo_paper_rig();
+  refused.actuator_model(tt::ACTUATOR_MODEL_HYDRAULIC);
+  refused.hydraulic().valve_gain(0.0);
+  ik.describe(refused);
+  ASSERT_TRUE(watch_for([](const tt::Health& h) { return h.last_error().find("refused") != std::string::npos; }, 3s))
+      << ik.child().output();
+  EXPECT_EQ(samples.back().mode(), tt::PROCESS_MODE_STARTING);
+  EXPECT_NE(samples.back().last_error().find("valve_gain"), std::string::npos) << samples.back().last_error();
+
+  // A valid description: RUNNING at once (a change of mode is published when it happens), no error left.
+  const auto described = SteadyClock::now();
+  ik.describe(servo_paper_rig());
+  ASSERT_TRUE(watch_for([](const tt::Health& h) { return h.mode() == tt::PROCESS_MODE_RUNNING; }, 3s))
+      << ik.child().output();
+  EXPECT_LT(SteadyClock::now() - described, 900ms) << "RUNNING came with the periodic Health, not at once";
+  EXPECT_EQ(samples.back().last_error(), "");
+  // And it serves setpoints now.
+  const std::uint64_t seq = ik.send(kStartNs, rest(kHome));
+  ASSERT_TRUE(ik.answered(seq)) << ik.child().output();
+  EXPECT_TRUE(ik.commands.contains(seq));
   EXPECT_TRUE(exited_with(ik.child().stop(), 0)) << ik.child().output();
 }
 

@@ -61,6 +61,7 @@ IkNode::IkNode(dds::Node& node, IkOptions options)
   // Descriptions first: a description and a setpoint that arrive together are answered with the description.
   node_.loop().on_data(descriptions_, [this] { on_descriptions(); });
   node_.loop().on_data(setpoints_, [this] { on_setpoints(); });
+  node_.set_mode(tt::PROCESS_MODE_STARTING, kWaitingText);
   node_.log().info("{} feed-forward in {} time; extra payload {} kg; restart after a {} s gap; waiting for the rig "
                    "description",
                    feedforward::to_string(options_.core.mode), dds::to_string(node_.clock().base()),
@@ -77,6 +78,7 @@ void IkNode::on_descriptions() {
       feedforward::SetpointIk ik{convert::feedforward_model_from(d, options_.payload_mass), options_.core};
       ik_.emplace(std::move(ik));
       description_ = d;
+      node_.set_mode(tt::PROCESS_MODE_RUNNING, "");
       node_.log().info("rig description from {}: {} {} actuators, payload {} kg, gravity {}; serving setpoints",
                        received.header().writer_id(), d.backend() == tt::BACKEND_TWIN ? "twin" : "hardware",
                        actuator_name(d.actuator_model()), ik_->model().payload_mass, ik_->model().gravity ? "on" : "off");
@@ -84,7 +86,9 @@ void IkNode::on_descriptions() {
       ik_.reset();
       description_.reset();
       no_description_text_ = std::string("the rig description was refused: ") + e.what();
-      node_.report_error(no_description_text_);
+      // Not ready again (STARTING, not DEGRADED): without a valid description no setpoint can be served.
+      node_.log().error("{}", no_description_text_);
+      node_.set_mode(tt::PROCESS_MODE_STARTING, no_description_text_ + "; waiting for a valid one");
     }
   });
 }

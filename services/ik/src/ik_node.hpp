@@ -54,6 +54,8 @@ class IkNode {
   std::optional<tt::RigDescription> description_;  ///< the last one applied (header cleared)
   std::optional<feedforward::SetpointIk> ik_;       ///< empty until a valid description arrives
   std::string no_description_text_{"no RigDescription received yet (is the rig running?)"};
+  /// What tt/health says while STARTING (no valid description); tt-planner quotes it when it refuses a goal.
+  static constexpr const char* kWaitingText = "waiting for the rig description";
   LogLimiter rejection_log_;
   LogLimiter no_description_log_;
   std::uint64_t accepted_{0};

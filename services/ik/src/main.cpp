@@ -13,7 +13,9 @@ constexpr const char* kUsage = R"(usage: tt-ik [options]
 Answers every centroid setpoint on tt/plan/setpoint with an actuator command on tt/ik/command (lengths, length
 rates and feed-forward forces for the setpoint's stamp), for the rig that tt/rig/description describes, or with
 a rejection on tt/ik/status naming the reason (no command then). Acceptances are reported on tt/ik/status when
-the verdict changes, at the start of a goal, and every 0.2 s of stamps.
+the verdict changes, at the start of a goal, and every 0.2 s of stamps. On tt/health it reports STARTING
+("waiting for the rig description") until it has a valid rig description, RUNNING from then on; tt-planner
+accepts goals only while a tt-ik is RUNNING.
 
   --mode dynamic|quasi-static  dynamic (default): the orientation follows its own dynamics along the setpoints of
                           a goal and the command compensates the rig's actuator model (servo, rigid, hydraulic);
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
     const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
     args.finish();
 
-    tt::dds::Node node{{.name = "tt-ik", .dds = ctx.dds, .time_base = base}};
+    // STARTING on tt/health until a valid rig description arrives: the planner accepts goals only from then on.
+    tt::dds::Node node{{.name = "tt-ik", .dds = ctx.dds, .time_base = base, .running_on_run = false}};
     tt::ik::IkNode ik(node, options);
     node.run();
     return 0;
