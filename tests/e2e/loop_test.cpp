@@ -83,8 +83,9 @@ class ControlLoop : public ::testing::Test {
     return loop_->run_until([&] { return state_ && state_->mode() == expected; }, 10s);
   }
 
-  // Processes started together: the planner refuses goals ("no rig ...") until it has heard from the rig, and
-  // a goal sent right after our enable can reach it before the rig's enabled state ("the rig is disabled").
+  // Processes started together: the planner refuses goals ("no rig ...", "no IK service ready: ...") until it
+  // has heard from the rig and tt-ik reports RUNNING, and a goal sent right after our enable can reach it
+  // before the rig's enabled state ("the rig is disabled").
   void send_goal(tt::Goal goal, bool retry_disabled = true) {
     goal_id_ = goal.goal_id();
     setpoints_seen_ = 0;
@@ -93,7 +94,8 @@ class ControlLoop : public ::testing::Test {
       goals_->write(goal);
       if (!loop_->run_until([this] { return last_status_.has_value(); }, 5s)) return;
       const std::string& why = last_status_->reason();
-      const bool not_ready = why.rfind("no rig", 0) == 0 || (retry_disabled && why.rfind("the rig is disabled", 0) == 0);
+      const bool not_ready = why.rfind("no rig", 0) == 0 || why.rfind("no IK service ready", 0) == 0 ||
+                             (retry_disabled && why.rfind("the rig is disabled", 0) == 0);
       if (last_status_->state() != tt::GOAL_STATE_REJECTED || !not_ready) return;
       loop_->run_until([] { return false; }, 200ms);
     }

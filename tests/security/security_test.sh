@@ -180,7 +180,7 @@ run_loop() {  # run_loop DEPLOYMENT LOG: tt-launch to the end of the mission; it
   # profile an endpoint pair sometimes never gets its keys at start-up (tt-ik never receives the RigDescription,
   # the planner no RigState: "the rig has been silent"), or the sim-time lockstep stalls on one sample
   # ("the loop stalled"). One more run, said loudly; any other failure, or a second one, fails the test.
-  local known='the loop stalled|the rig has been silent|no RigDescription received yet'
+  local known='the loop stalled|the rig has been silent|no RigDescription received yet|no IK service ready'
   grep -Eq "$known" "$2" || return 1
   log "RETRY: $(grep -Eo "($known).*" "$2" | head -1); running it once more"
   mv "$2" "$2.stalled"

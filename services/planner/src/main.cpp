@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 #include "planner_node.hpp"
 #include "tt/cli/args.hpp"
@@ -20,6 +22,12 @@ A goal that arrives while another executes is rejected (cancel first).
   --speed-max M/S         centroid speed of lead-ins and moves without a duration (default 0.25)
   --acceleration-max M/S2 their acceleration (default 1.5)
   --stall-timeout S       sim time: abort when the loop stalls this long (default 5)
+  --require-ik yes|no     yes (default): accept a goal only while tt-ik reports RUNNING on tt/health (it does
+                          once it has the rig description), and abort a goal when tt-ik stops or its liveliness
+                          is lost; a goal refused for that says "no IK service ready: ..." and may be sent
+                          again (tt-mission does). no: for a loop without tt-ik
+  --ik-name NAME          the IK service's Health.process_name (default tt-ik)
+  --ik-health-timeout S   no tt/health from the IK service this long counts as not ready (default 5)
   --time-base wall|sim    default: $TT_TIME_BASE, else wall. In sim time setpoints advance in lockstep with the
                           rig's states.
 )";
@@ -39,6 +47,13 @@ int main(int argc, char** argv) {
     options.runner.tracking_bound = args.positive("--tracking-bound", 0.05);
     options.rig_timeout = args.positive("--rig-timeout", 0.5);
     options.stall_timeout = args.positive("--stall-timeout", 5.0);
+    const std::string require_ik = args.string("--require-ik", "yes");
+    if (require_ik != "yes" && require_ik != "no")
+      throw std::invalid_argument("--require-ik: '" + require_ik + "' is neither yes nor no");
+    options.require_ik = require_ik == "yes";
+    options.ik_process_name = args.string("--ik-name", options.ik_process_name);
+    if (options.ik_process_name.empty()) throw std::invalid_argument("--ik-name: must not be empty");
+    options.ik_health_timeout = args.positive("--ik-health-timeout", options.ik_health_timeout);
     options.runner.limits.speed_max = args.positive("--speed-max", 0.25);
     options.runner.limits.acceleration_max = args.positive("--acceleration-max", 1.5);
     const char* env_base = std::getenv("TT_TIME_BASE");

@@ -1,6 +1,10 @@
 #include "planner_node.hpp"
 
 #include <cmath>
+#include <cstdio>
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "tt/convert/goal.hpp"
 #include "tt/convert/rig_description.hpp"
@@ -22,7 +26,44 @@ const char* mode_name(tt::RigMode mode) {
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
+// Clients (tt-mission, ttctl goal --wait-ready) retry a goal refused with this prefix: the loop is coming up.
+constexpr const char* kIkNotReady = "no IK service ready: ";
+
 }  // namespace
+
+std::optional<std::string> why_ik_not_ready(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
+                                            const std::string& ik_process_name, std::int64_t steady_now_ns,
+                                            double timeout_s) {
+  const IkPeer* latest = nullptr;
+  for (const auto& [handle, peer] : peers) {
+    const double silent = static_cast<double>(steady_now_ns - peer.last_seen_steady_ns) * 1e-9;
+    if (!peer.stopped && !peer.liveliness_lost && peer.mode == tt::PROCESS_MODE_RUNNING && silent <= timeout_s)
+      return std::nullopt;
+    if (latest == nullptr || peer.last_seen_steady_ns > latest->last_seen_steady_ns) latest = &peer;
+  }
+  const std::string who = kIkNotReady + ik_process_name;
+  if (latest == nullptr)
+    return std::string(kIkNotReady) + "no tt/health received yet from " + ik_process_name +
+           " (is it running on this domain?)";
+  const IkPeer& p = *latest;
+  const std::string detail = p.last_error.empty() ? "" : " (" + p.last_error + ")";
+  if (p.stopped) return who + " stopped";
+  if (p.liveliness_lost) return who + " is gone (its liveliness on tt/health was lost)";
+  const double silent = static_cast<double>(steady_now_ns - p.last_seen_steady_ns) * 1e-9;
+  if (silent > timeout_s) {
+    char text[96];
+    std::snprintf(text, sizeof text, " has been silent on tt/health for %.1f s", silent);
+    return who + text;
+  }
+  switch (p.mode) {
+    case tt::PROCESS_MODE_STARTING: return who + " is starting" + detail;
+    case tt::PROCESS_MODE_DEGRADED: return who + " is degraded" + detail;
+    case tt::PROCESS_MODE_STOPPING: return who + " is stopping";
+    case tt::PROCESS_MODE_FAILED: return who + " has failed" + detail;
+    case tt::PROCESS_MODE_RUNNING: break;
+  }
+  return who + " is not running";
+}
 
 PlannerNode::PlannerNode(dds::Node& node, PlannerOptions options)
     : node_(node),
@@ -30,18 +71,25 @@ PlannerNode::PlannerNode(dds::Node& node, PlannerOptions options)
       goals_(node.participant(), std::string(topics::kGoal)),
       descriptions_(node.participant(), std::string(topics::kRigDescription)),
       states_(node.participant(), std::string(topics::kRigState)),
+      health_(node.participant(), std::string(topics::kHealth)),
       statuses_(node.participant(), std::string(topics::kGoalStatus)),
       setpoints_(node.participant(), std::string(topics::kSetpoint)),
       runner_(options_.runner) {
   node_.loop().on_data(descriptions_, [this] { on_descriptions(); });
   node_.loop().on_data(states_, [this] { on_states(); });
+  node_.loop().on_data(health_, [this] { on_health(); });
+  node_.loop().on_status(health_, eprosima::fastdds::dds::StatusMask::liveliness_changed(),
+                         [this](eprosima::fastdds::dds::StatusMask) { on_health_liveliness(); });
+  // After the readers above: a goal that arrives with the Health or state that makes the loop ready is judged on it.
   node_.loop().on_data(goals_, [this] { on_goals(); });
   if (node_.clock().base() == dds::TimeBase::wall)
     node_.loop().every(std::chrono::nanoseconds(options_.runner.control_period_ns), [this] { on_tick(); });
   node_.loop().every(std::chrono::milliseconds(20), [this] { on_watchdog(); });
-  node_.log().info("planning at {:.0f} Hz in {} time; tracking bound {} m, rig timeout {} s",
+  node_.log().info("planning at {:.0f} Hz in {} time; tracking bound {} m, rig timeout {} s; {}",
                    1e9 / static_cast<double>(options_.runner.control_period_ns),
-                   dds::to_string(node_.clock().base()), options_.runner.tracking_bound, options_.rig_timeout);
+                   dds::to_string(node_.clock().base()), options_.runner.tracking_bound, options_.rig_timeout,
+                   options_.require_ik ? "goals wait for " + options_.ik_process_name + " to report RUNNING"
+                                       : std::string("no IK service required (--require-ik no)"));
 }
 
 std::int64_t PlannerNode::now_ns() const {
@@ -74,7 +122,60 @@ std::optional<std::string> PlannerNode::why_not_ready() const {
            (last_state_->fault_text().empty() ? "" : " (" + last_state_->fault_text() + ")") +
            "; enable it first (ttctl rig enable, after ttctl rig reset for a fault)";
   if (!last_state_->pose_valid()) return "the rig has no valid pose estimate";
+  if (options_.require_ik)
+    return why_ik_not_ready(ik_peers_, options_.ik_process_name, dds::steady_now_ns(), options_.ik_health_timeout);
   return std::nullopt;
+}
+
+void PlannerNode::on_health() {
+  health_.take_all([this](const tt::Health& h, const eprosima::fastdds::dds::SampleInfo& info) {
+    if (h.process_name() != options_.ik_process_name) return;
+    IkPeer& peer = ik_peers_[info.publication_handle];
+    peer.mode = h.mode();
+    peer.last_error = h.last_error();
+    peer.stopped = !h.alive();
+    peer.liveliness_lost = false;  // it wrote, so it is alive
+    peer.last_seen_steady_ns = dds::steady_now_ns();
+  });
+  check_ik();
+}
+
+void PlannerNode::on_health_liveliness() {
+  const eprosima::fastdds::dds::LivelinessChangedStatus& status = health_.liveliness();
+  // Only the last writer whose liveliness changed is named; several lost at once all count when none is left.
+  if (const auto it = ik_peers_.find(status.last_publication_handle); it != ik_peers_.end()) {
+    if (status.alive_count_change < 0 || status.not_alive_count_change > 0) it->second.liveliness_lost = true;
+  }
+  if (status.alive_count == 0)
+    for (auto& [handle, peer] : ik_peers_) peer.liveliness_lost = true;
+  check_ik();
+}
+
+void PlannerNode::check_ik() {
+  if (!options_.require_ik) return;
+  const std::int64_t steady = dds::steady_now_ns();
+  // Writers of instances that stopped or vanished long ago (restarts) are forgotten.
+  std::erase_if(ik_peers_, [&](const auto& entry) {
+    return (entry.second.stopped || entry.second.liveliness_lost) &&
+           steady - entry.second.last_seen_steady_ns > seconds_to_ns(60.0);
+  });
+  std::optional<std::string> why = why_ik_not_ready(ik_peers_, options_.ik_process_name, steady, options_.ik_health_timeout);
+  // Logged when it changes; the seconds of "silent for" change every call, so that wording counts as one.
+  const auto kind = [](const std::optional<std::string>& w) {
+    return w ? w->substr(0, w->find(" has been silent")) : std::string();
+  };
+  if (why.has_value() != ik_not_ready_.has_value() || kind(why) != kind(ik_not_ready_)) {
+    if (why) node_.log().warn("{}", *why);
+    else node_.log().info("IK service ready: {} is running", options_.ik_process_name);
+  }
+  const bool lost = why && !ik_not_ready_;
+  ik_not_ready_ = std::move(why);
+  if (lost && runner_.busy()) {
+    // Without IK nothing reaches the rig; stopping the setpoints now is what the rig's command timeout would force.
+    if (const auto u = runner_.abort("lost the IK service: " + ik_not_ready_->substr(std::string(kIkNotReady).size())))
+      publish(*u);
+    awaiting_rig_ = false;
+  }
 }
 
 void PlannerNode::on_goals() {
@@ -167,6 +268,7 @@ void PlannerNode::on_tick() {
 }
 
 void PlannerNode::on_watchdog() {
+  check_ik();  // a Health writer that went silent without a liveliness change
   if (!runner_.busy()) return;
   const std::int64_t steady = dds::steady_now_ns();
   // Sim time moves only when the loop turns: a setpoint nobody answered (tt-ik still starting, or gone) is sent

@@ -3,12 +3,17 @@
 // Setpoint out. Nothing here plans: tt::planning does.
 
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <string>
+
+#include <fastdds/dds/common/InstanceHandle.hpp>
 
 #include "tt/core/mechanism.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/RigDescriptionPubSubTypes.h"
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/SetpointPubSubTypes.h"
@@ -22,7 +27,27 @@ struct PlannerOptions {
   double progress_period{0.1};    ///< GoalStatus progress updates [s]
   double resend_period{0.1};      ///< sim time: a setpoint whose state has not come back is sent again [s]
   double stall_timeout{5.0};      ///< sim time: no state for the outstanding setpoint this long aborts [s]
+  /// Accept a goal only while an IK service (Health.process_name == ik_process_name) is alive and RUNNING on
+  /// tt/health, and abort a goal when none is any more. Off only for a loop without tt-ik.
+  bool require_ik{true};
+  std::string ik_process_name{"tt-ik"};
+  double ik_health_timeout{5.0};  ///< no Health from the IK service this long (steady clock): not ready [s]
 };
+
+/// What tt/health last said of one IK service's Health writer (one per process instance).
+struct IkPeer {
+  tt::ProcessMode mode{tt::PROCESS_MODE_STARTING};
+  std::string last_error;
+  bool stopped{false};           ///< its last sample said alive = false
+  bool liveliness_lost{false};   ///< DDS liveliness: the writer (its process) is gone or frozen
+  std::int64_t last_seen_steady_ns{0};
+};
+
+/// Why no IK service in `peers` is ready, or nullopt when one is (alive, RUNNING, heard from within
+/// `timeout_s` before `steady_now_ns`). Pure, so the wording is tested without a network.
+[[nodiscard]] std::optional<std::string> why_ik_not_ready(
+    const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers, const std::string& ik_process_name,
+    std::int64_t steady_now_ns, double timeout_s);
 
 class PlannerNode {
  public:
@@ -31,12 +56,16 @@ class PlannerNode {
  private:
   void on_goals();
   void on_descriptions();
+  void on_health();
+  void on_health_liveliness();
   void on_states();
   void on_tick();        ///< wall time: one setpoint per control period
   void on_watchdog();    ///< both time bases: rig silence, progress
   void publish(const planning::GoalUpdate& update);
   void publish_setpoint(std::int64_t stamp_ns);
   [[nodiscard]] std::optional<std::string> why_not_ready() const;
+  /// Re-evaluates the IK service's readiness, logs a change, and aborts a running goal when it is lost.
+  void check_ik();
   [[nodiscard]] std::int64_t now_ns() const;
 
   dds::Node& node_;
@@ -44,11 +73,14 @@ class PlannerNode {
   dds::Reader<tt::GoalPubSubType> goals_;
   dds::Reader<tt::RigDescriptionPubSubType> descriptions_;
   dds::Reader<tt::RigStatePubSubType> states_;
+  dds::Reader<tt::HealthPubSubType> health_;
   dds::Writer<tt::GoalStatusPubSubType> statuses_;
   dds::Writer<tt::SetpointPubSubType> setpoints_;
   planning::GoalRunner runner_;
 
   std::optional<Mechanism> mechanism_;
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer> ik_peers_;  ///< by Health writer
+  std::optional<std::string> ik_not_ready_{"not yet checked"};          ///< last verdict, to log its changes
   std::optional<tt::RigState> last_state_;
   std::int64_t last_state_steady_ns_{0};
   std::int64_t last_setpoint_stamp_ns_{0};   ///< sim time: the next setpoint waits for a state at this stamp
