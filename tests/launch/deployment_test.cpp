@@ -155,4 +155,23 @@ TEST_F(DeploymentFile, HeadFieldsAreCheckedAndNamed) {
   EXPECT_NE(refusal(dir_ / "absent.json").find("cannot be read"), std::string::npos);
 }
 
+TEST_F(DeploymentFile, StartDelayIsSecondsAfterThePreviousStartAndDefaultsToZero) {
+  const auto d = tt::launch::load_deployment(
+      write(R"("processes": [{"name": "rig"}, {"name": "ik", "start_delay_s": 1}, {"name": "planner", "start_delay_s": 0.25}])"));
+  ASSERT_EQ(d.processes.size(), 3U);
+  EXPECT_EQ(d.processes[0].start_delay_s, 0.0);
+  EXPECT_DOUBLE_EQ(d.processes[1].start_delay_s, 1.0);
+  EXPECT_DOUBLE_EQ(d.processes[2].start_delay_s, 0.25);
+  EXPECT_FALSE(d.processes[1].redundant);  // not a deployment-file field
+}
+
+TEST_F(DeploymentFile, StartDelayMustBeANonNegativeNumberOfSeconds) {
+  for (const char* delay : {"-0.5", "\"1\"", "true", "null", "3601"}) {
+    const std::string message =
+        refusal(write(std::string(R"("processes": [{"name": "ik"}, {"name": "planner", "start_delay_s": )") + delay + "}]"));
+    EXPECT_NE(message.find("processes[1].start_delay_s: must be a number of seconds in 0..3600"), std::string::npos)
+        << delay << ": " << message;
+  }
+}
+
 }  // namespace

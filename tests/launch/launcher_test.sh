@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tt-launch against plain shell processes (no DDS): output prefixing, a child that dies stops the rest and
 # is named with its status, a successful task ends the deployment with 0, Ctrl-C stops everyone cleanly,
-# a host without the rig runs its processes, and a malformed or empty file is refused with the field named.
+# start_delay_s delays a start (and a Ctrl-C during the delay), a host without the rig runs its processes, and
+# a malformed or empty file is refused with the field named.
 set -u
 launch="$1"
 work="$(mktemp -d)"
@@ -46,6 +47,24 @@ for _ in $(seq 200); do grep -qs "^\[trap\] ready$" "$work/int.out" && break; sl
 kill -INT $pid; wait $pid; rc=$?
 check "Ctrl-C stops everything with status 0" '[ $rc -eq 0 ]'
 check "children saw the stop" 'grep -q "^\[trap\] bye$" "$work/int.out"'
+
+# start_delay_s: a process starts that long after the previous one; a Ctrl-C during the wait stops at once and
+# the delayed process never starts.
+deployment "$work/delay.json" '{"name": "late", "executable": "sh", "start_delay_s": 0.6, "task": true, "args": ["-c", "echo started"]}'
+sed -i 's/"executable": "sleep", "args": \["30"\]/"executable": "sh", "args": ["-c", "echo ready; trap \\"exit 0\\" TERM; while true; do sleep 0.05; done"]/' "$work/delay.json"
+out="$(timeout 20 "$launch" "$work/delay.json" 2>&1)"; rc=$?
+t_first="$(sed -n 's/^\[\([0-9:.]*\)\] \[tt-launch\] \[info\] started sleeper.*/\1/p' <<<"$out")"
+t_late="$(sed -n 's/^\[\([0-9:.]*\)\] \[tt-launch\] \[info\] started late.*/\1/p' <<<"$out")"
+secs() { awk -F: '{print $1 * 3600 + $2 * 60 + $3}' <<<"$1"; }
+check "a delayed process runs" '[ $rc -eq 0 ] && grep -q "^\[late\] started$" <<<"$out"'
+check "... start_delay_s after the previous one" \
+  'awk -v a="$(secs "$t_first")" -v b="$(secs "$t_late")" "BEGIN{exit !(b - a >= 0.55 && b - a < 5)}"'
+sed -i 's/"start_delay_s": 0.6/"start_delay_s": 30/' "$work/delay.json"
+timeout 20 "$launch" "$work/delay.json" > "$work/delay.out" 2>&1 & pid=$!
+for _ in $(seq 200); do grep -qs "^\[sleeper\] ready$" "$work/delay.out" && break; sleep 0.05; done
+t0=$(date +%s.%N); kill -INT $pid; wait $pid; rc=$?; t1=$(date +%s.%N)
+check "Ctrl-C during a start delay stops at once" '[ $rc -eq 0 ] && awk -v a="$t0" -v b="$t1" "BEGIN{exit !(b - a < 3)}"'
+check "... and the delayed process never starts" '! grep -q "started late" "$work/delay.out"'
 
 # A missing executable is a failure, not a hang.
 deployment "$work/missing.json" '{"name": "ghost", "executable": "/nonexistent/tt-ghost"}'

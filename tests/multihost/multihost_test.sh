@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 7, multi-host: three "hosts" as network namespaces (discovery servers, rig, control), joined by a bridge
-# in the servers' namespace, running the multihost profile rendered by deploy/multihost/render.py.
+# in the servers' namespace, each started as an operator would: `tt-launch --host NAME hosts.json`.
 #   1. the eq. 31 goal (2 periods, sim time, scored after the first) runs end to end through tt-mission across
 #      the namespaces within 5 mm;
 #   2. the rig's link is cut for longer than every deadline and the participant lease: the planner aborts the
@@ -8,8 +8,9 @@
 #      and after a reset and a slow move back to the start eq. 31 succeeds again within 10 mm;
 #   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
 #      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
-# The servers run from their rendered discovery-*.sh scripts, the rig and control hosts' processes from their
-# rendered deployment.json files through tt-launch, as an operator would start them; all at real-time priority.
+# Every host runs `tt-launch --host NAME hosts.json` (the ds host's launcher runs both discovery servers, the
+# rig and control hosts' launchers their processes), all at real-time priority; the tools run by hand on the
+# control host (ttctl, tt-mission) take the environment of its folder rendered by `tt-launch --render`.
 # Everything it makes (namespaces, links, processes, work folder) is removed on exit, also on failure.
 # All addresses live inside the namespaces; the caller's namespace gets no interface, route or address.
 # usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (not root, no ip netns)
@@ -42,7 +43,13 @@ status_on_exit=1
 cleanup() {
   local pid
   for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
-  sleep 0.5
+  # A launcher stops its children (each in a group of its own) before it exits: give it the time to.
+  for _ in $(seq 60); do
+    local alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ "$alive" -eq 0 ] && break
+    sleep 0.1
+  done
   for pid in "${pids[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
   for ns in "$ns_ctl" "$ns_rig" "$ns_ds"; do ip netns del "$ns" 2>/dev/null; done
   if [ "$status_on_exit" -eq 0 ]; then rm -rf "$work"; else log "logs kept in $work"; fi
@@ -67,7 +74,7 @@ attach() {  # attach NS ADDRESS: a veth pair, host side eth0 in NS, switch side 
 attach "$ns_rig" "$net.10"
 attach "$ns_ctl" "$net.20"
 
-# --- the installation: rendered from a hosts file, as on real hosts ----------------------------------------
+# --- the installation: one hosts file, as on real hosts ------------------------------------------------------
 cat > "$work/hosts.json" <<JSON
 {
   "name": "mh-test",
@@ -91,7 +98,8 @@ cat > "$work/hosts.json" <<JSON
   ]
 }
 JSON
-python3 "$src/deploy/multihost/render.py" "$work/hosts.json" "$work/hosts" >/dev/null || fail "render.py"
+# The control host's folder, for the tools an operator runs there by hand (its dds.env and profile.xml).
+"$bin/tt-launch" --render "$work/hosts" --host ctl "$work/hosts.json" >/dev/null || fail "tt-launch --render"
 
 # Real-time round-robin priority for every process of the installation, as on a rig computer (systemd's
 # LimitRTPRIO): with two CPU hogs on 2 cores, the loop otherwise missed the rig's 0.2 s command timeout mid-goal
@@ -99,26 +107,26 @@ python3 "$src/deploy/multihost/render.py" "$work/hosts.json" "$work/hosts" >/dev
 # TT_MULTIHOST_RT=0 runs them at normal priority.
 rt=""
 if [ "${TT_MULTIHOST_RT:-1}" != 0 ] && chrt -r 20 true 2>/dev/null; then rt="chrt -r 20"; fi
-# run_in NS HOST CMD...: CMD in NS with HOST's environment (what tt-launch gives its children), own group.
+# run_in NS HOST CMD...: CMD in NS with the environment of HOST's rendered dds.env (what tt-launch gives its children).
 run_in() {
   local ns="$1" host="$2"; shift 2
   ip netns exec "$ns" $rt env $(cat "$work/hosts/$host/dds.env") PATH="$bin:$PATH" TT_LOG_LEVEL=warn "$@"
 }
-start() {  # start NAME NS HOST CMD...: in the background, logged to $work/NAME.log
-  local name="$1"; shift
-  setsid bash -c 'run_in "$@"' start "$@" >"$work/$name.log" 2>&1 &
+launch_host() {  # launch_host NS HOST: HOST's part of the installation, as an operator starts it there
+  setsid ip netns exec "$1" $rt env PATH="$bin:$PATH" TT_LOG_LEVEL=warn \
+    "$bin/tt-launch" --host "$2" "$work/hosts.json" >"$work/$2.log" 2>&1 &
   pids+=("$!")
+  eval "launcher_$2=$!"
 }
-export -f run_in; export work bin rt
-start_server() {  # start_server NAME: the rendered discovery-NAME.sh of the ds host, as an operator runs it
-  setsid ip netns exec "$ns_ds" $rt "$work/hosts/ds/discovery-$1.sh" >"$work/ds-$1.log" 2>&1 &
-  pids+=("$!")
-  eval "ds_$1=$!"
+child_pid() {  # child_pid HOST PROCESS: the pid tt-launch gave PROCESS of HOST (its own process group)
+  sed -n "s/.*started $2 (pid \([0-9]*\)).*/\1/p" "$work/$1.log" | tail -1
 }
 server_running() {  # server_running NAME: it said so and is still alive (one that cannot bind its port exits)
-  local pid_var="ds_$1"
-  for _ in $(seq 50); do
-    grep -qs "Server is running" "$work/ds-$1.log" && kill -0 "${!pid_var}" 2>/dev/null && return 0
+  local pid
+  for _ in $(seq 100); do
+    pid="$(child_pid ds "discovery-$1")"
+    grep -qs "^\[discovery-$1\] ### Server is running" "$work/ds.log" && [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null \
+      && return 0
     sleep 0.1
   done
   return 1
@@ -128,13 +136,12 @@ ctl() { run_in "$ns_ctl" ctl "$@"; }
 t0=$(date +%s.%N)
 elapsed() { awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}'; }
 
-start_server primary
-start_server backup
-server_running primary || fail "the primary discovery server did not start: $(cat "$work/ds-primary.log")"
-server_running backup || fail "the backup discovery server did not start: $(cat "$work/ds-backup.log")"
-# Each host's processes through tt-launch and its rendered deployment, as on real hosts.
-start rig "$ns_rig" rig "$bin/tt-launch" "$work/hosts/rig/deployment.json"
-start ctl "$ns_ctl" ctl "$bin/tt-launch" "$work/hosts/ctl/deployment.json"
+# The servers' host first, so that the others' clients find them listening (they would retry otherwise).
+launch_host "$ns_ds" ds
+server_running primary || fail "the primary discovery server did not start: $(cat "$work/ds.log")"
+server_running backup || fail "the backup discovery server did not start: $(cat "$work/ds.log")"
+launch_host "$ns_rig" rig
+launch_host "$ns_ctl" ctl
 
 # --- 1. eq. 31 end to end ----------------------------------------------------------------------------------
 ctl ttctl rig state --timeout 20 >"$work/state0.json" || fail "the rig is not seen from the control host"
@@ -194,12 +201,26 @@ log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .sam
 # --- 3. discovery server failover -------------------------------------------------------------------------
 # Every client registered with both servers; with the primary gone, a participant that starts afterwards
 # (here a fresh ttctl) learns the rig from the backup alone.
-kill -TERM -- "-$ds_primary"; wait "$ds_primary" 2>/dev/null
+# The primary is stopped under its launcher, which keeps the backup running (one of a redundant pair).
+gone() {  # gone PID: waits up to 5 s for PID to end
+  for _ in $(seq 50); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.1; done
+  return 1
+}
+ds_primary="$(child_pid ds discovery-primary)"; ds_backup="$(child_pid ds discovery-backup)"
+kill -TERM -- "-$ds_primary"
+gone "$ds_primary" || fail "the primary discovery server did not stop"
 log "primary discovery server stopped at $(elapsed) s"
+kill -0 "$ds_backup" 2>/dev/null && kill -0 "$launcher_ds" 2>/dev/null \
+  || fail "the ds host's launcher did not keep the backup running after the primary's loss: $(tail -5 "$work/ds.log")"
 t_fo=$(date +%s.%N)
 ctl ttctl rig state --timeout 10 >"$work/state-backup.json" || fail "a new participant does not discover the rig through the backup"
 log "a participant started after the primary's loss discovered the rig through the backup in $(awk -v a="$t_fo" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
-kill -TERM -- "-$ds_backup"; wait "$ds_backup" 2>/dev/null
+kill -TERM -- "-$ds_backup"
+gone "$ds_backup" || fail "the backup discovery server did not stop"
+# With no server left it has nothing to run: it stops, and says so.
+wait "$launcher_ds" 2>/dev/null
+grep -q "discovery-backup (pid $ds_backup) died with .*nothing else is running" "$work/ds.log" \
+  || fail "the ds host's launcher did not end with its last server: $(tail -3 "$work/ds.log")"
 ctl ttctl rig state --timeout 4 >/dev/null 2>&1 && fail "discovered the rig with no discovery server running: discovery is not the servers'"
 log "with no server, a new participant discovers nothing (as expected)"
 

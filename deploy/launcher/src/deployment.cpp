@@ -1,17 +1,33 @@
 #include "tt/launch/deployment.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "json_fields.hpp"
+
 namespace tt::launch {
-namespace {
+namespace detail {
 
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::filesystem::path& file, const std::string& field, const std::string& what) {
+void fail(const std::filesystem::path& file, const std::string& field, const std::string& what) {
   throw std::invalid_argument(file.string() + ": " + field + ": " + what);
+}
+
+json read_json_object(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) fail(file, "(top level)", "must be an object");
+  return j;
 }
 
 std::string required_string(const std::filesystem::path& file, const json& object, const std::string& key,
@@ -47,6 +63,14 @@ ProcessSpec parse_process(const std::filesystem::path& file, const json& j, cons
     if (!j["task"].is_boolean()) fail(file, where + ".task", "must be true or false");
     spec.task = j["task"].get<bool>();
   }
+  if (j.contains("start_delay_s")) {
+    const json& delay = j["start_delay_s"];
+    // An upper bound catches a value meant in milliseconds; an hour is longer than any start-up race.
+    if (!delay.is_number() || !std::isfinite(delay.get<double>()) || delay.get<double>() < 0.0 ||
+        delay.get<double>() > 3600.0)
+      fail(file, where + ".start_delay_s", "must be a number of seconds in 0..3600");
+    spec.start_delay_s = delay.get<double>();
+  }
   return spec;
 }
 
@@ -55,19 +79,18 @@ std::filesystem::path relative_to(const std::filesystem::path& file, const std::
   return p.is_absolute() ? p : std::filesystem::absolute(file.parent_path() / p);
 }
 
+}  // namespace detail
+
+namespace {
+using nlohmann::json;
+using detail::fail;
+using detail::parse_process;
+using detail::relative_to;
+using detail::required_string;
 }  // namespace
 
 Deployment load_deployment(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) fail(file, "(top level)", "must be an object");
-
+  const json j = detail::read_json_object(file);
   Deployment d;
   d.name = j.value("name", file.stem().string());
   d.profile_file = relative_to(file, required_string(file, j, "profile_file", ""));
@@ -109,6 +132,11 @@ Deployment load_deployment(const std::filesystem::path& file) {
       if (d.processes[a].name == d.processes[b].name)
         fail(file, "processes", "the name \"" + d.processes[a].name + "\" is used twice");
   return d;
+}
+
+bool is_installation_file(const std::filesystem::path& file) {
+  const json j = detail::read_json_object(file);
+  return j.contains("hosts") && j["hosts"].is_array();
 }
 
 }  // namespace tt::launch

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -171,32 +172,70 @@ int run_deployment(const Deployment& deployment, const SupervisorOptions& option
   std::vector<Child> children;
   children.reserve(deployment.processes.size());
   int result = 0;
-  try {
-    for (const ProcessSpec& spec : deployment.processes) children.push_back(start(spec, deployment, options));
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    result = 1;
-    g_stop_requested = 1;
-  }
+  std::string stop_reason;
+  using Clock = std::chrono::steady_clock;
+  // Processes start one after the other, each start_delay_s after the previous one's start; the loop below
+  // serves output, signals and deaths meanwhile, so a long delay neither hides a death nor delays a Ctrl-C.
+  std::size_t next = 0;
+  auto next_start = Clock::now();
+  const auto schedule_next = [&](Clock::time_point previous_start) {
+    if (next < deployment.processes.size())
+      next_start = previous_start + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(deployment.processes[next].start_delay_s));
+  };
+  schedule_next(Clock::now());
+  std::vector<bool> reported(deployment.processes.size(), false);
 
   // Run until a signal, a death, or the end of a task.
-  std::string stop_reason;
-  while (stop_reason.empty() && result == 0) {
+  while (stop_reason.empty()) {
     if (g_stop_requested) {
       stop_reason = "stop requested";
       break;
     }
-    poll_once(children, 200);
-    for (const Child& c : children) {
-      if (!c.status) continue;
+    while (next < deployment.processes.size() && Clock::now() >= next_start) {
+      const ProcessSpec& spec = deployment.processes[next];
+      try {
+        children.push_back(start(spec, deployment, options));
+      } catch (const std::exception& e) {
+        stop_reason = e.what();
+        result = 1;
+        break;
+      }
+      ++next;
+      schedule_next(Clock::now());
+    }
+    if (!stop_reason.empty()) break;
+    int timeout_ms = 200;
+    if (next < deployment.processes.size()) {
+      const auto until = std::chrono::duration_cast<std::chrono::milliseconds>(next_start - Clock::now()).count();
+      timeout_ms = static_cast<int>(std::clamp<long long>(until + 1, 0, 200));
+    }
+    poll_once(children, timeout_ms);
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      const Child& c = children[i];
+      if (!c.status || reported[i]) continue;
       const bool clean = WIFEXITED(*c.status) && WEXITSTATUS(*c.status) == 0;
       if (c.spec->task) {
         stop_reason = "task " + c.spec->name + " finished with " + describe_status(*c.status);
-        result = clean ? 0 : (WIFEXITED(*c.status) ? WEXITSTATUS(*c.status) : 1);
-      } else {
-        stop_reason = c.spec->name + " (pid " + std::to_string(c.pid) + ") died with " + describe_status(*c.status);
-        result = 1;
+        // A redundant process that died before keeps the status non-zero (result is 1 then): it was a failure.
+        if (!clean) result = WIFEXITED(*c.status) ? WEXITSTATUS(*c.status) : 1;
+        break;
       }
+      const std::string death = c.spec->name + " (pid " + std::to_string(c.pid) + ") died with " + describe_status(*c.status);
+      if (c.spec->redundant) {
+        reported[i] = true;
+        result = 1;
+        const bool others_run = next < deployment.processes.size() ||
+                                std::any_of(children.begin(), children.end(), [](const Child& o) { return !o.status; });
+        if (others_run) {
+          spdlog::error("{}; the others keep running (it is one of a redundant set)", death);
+          continue;
+        }
+        stop_reason = death + ", and nothing else is running";
+        break;
+      }
+      stop_reason = death;
+      result = 1;
       break;
     }
   }

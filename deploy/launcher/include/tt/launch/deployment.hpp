@@ -15,6 +15,13 @@ struct ProcessSpec {
   std::vector<std::string> args;
   std::map<std::string, std::string> env;    ///< extra environment for this process only
   bool task{false};  ///< a finite job: when it exits the deployment stops and returns its status
+  /// Seconds to wait after the previous process was started before starting this one (>= 0). For a client
+  /// that must not race a server's start-up (e.g. the secure profile's clients a second after the rig).
+  double start_delay_s{0.0};
+  /// One of a redundant set (the discovery servers of an installation): its death is reported and makes the
+  /// launcher's exit status non-zero, but stops the others only when nothing else is left running, since the
+  /// other server keeps discovery working. Not a deployment-file field; set by load_installation's hosts.
+  bool redundant{false};
 };
 
 struct Deployment {
@@ -35,5 +42,9 @@ struct Deployment {
 /// section is optional (a host without the rig); a file with neither `rig` nor a non-empty `processes` is
 /// refused.
 [[nodiscard]] Deployment load_deployment(const std::filesystem::path& file);
+
+/// True when FILE's top level has a "hosts" array: an installation (installation.hpp), not a deployment.
+/// Throws std::invalid_argument as load_deployment does for a file that cannot be read or parsed.
+[[nodiscard]] bool is_installation_file(const std::filesystem::path& file);
 
 }  // namespace tt::launch
