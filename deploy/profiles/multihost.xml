@@ -16,7 +16,7 @@
   participant announces.
 
   Addresses: the values in this file are those of the example network in deploy/multihost/hosts.json, as the
-  host `rig` sees it. They are placeholders: deploy/multihost/render.py writes one copy per host with that
+  host `rig` sees it. They are placeholders: tt-launch (--host, --render) writes one copy per host with that
   host's interface addresses (the transport whitelist and the clients' own metatraffic locator) and the
   servers' addresses and GUID prefixes from hosts.json. Ports: the servers listen on the given port
   (11811, the Fast DDS default); clients use the standard RTPS ports of their domain id.
@@ -38,7 +38,7 @@
   <profiles>
     <transport_descriptors>
       <!-- UDPv4 on this host's rig-network address(es) only: Fast DDS opens no socket on, and announces no
-           locator of, any other interface. render.py replaces the address list per host. -->
+           locator of, any other interface. tt-launch replaces the address list per host. -->
       <transport_descriptor>
         <transport_id>tt_udp_rig_network</transport_id>
         <type>UDPv4</type>
@@ -85,7 +85,7 @@
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
           <!-- Where this participant receives discovery traffic: this host's address (port from the domain and
-               participant id). Explicit, so no multicast locator is announced. render.py sets it per host. -->
+               participant id). Explicit, so no multicast locator is announced. tt-launch sets it per host. -->
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>10.231.0.10</address></udpv4></locator>
           </metatrafficUnicastLocatorList>

@@ -61,7 +61,7 @@ struct Installation {
 };
 
 /// Parses and validates an installation file; throws std::invalid_argument naming the file and the field
-/// ("FILE: discovery_servers[1].port: ..."), as render.py did.
+/// ("FILE: discovery_servers[1].port: ..."); exit status 2 in tt-launch.
 [[nodiscard]] Installation load_installation(const std::filesystem::path& file);
 
 /// The Fast DDS profile of HOST: the installation's template with HOST's addresses in every interface
