@@ -1,6 +1,6 @@
 # Issue 7 items 3-4: the `secure` profile (deploy/security/make-keystore.sh). Every test makes its keystore in a
 # temporary folder and runs in a network namespace of its own with only loopback (root; skipped with 77
-# otherwise), so a capture on lo sees only that test's traffic. Domain ids 130..139.
+# otherwise), so a capture on lo sees only that test's traffic. Domain ids 130..139, and 161 (heal).
 add_executable(tt_security_probe security_probe.cpp)
 target_link_libraries(tt_security_probe PRIVATE tt::dds tt::cli nlohmann_json::nlohmann_json)
 tt_warnings(tt_security_probe)
@@ -16,7 +16,8 @@ set(_tt_security_cases
     "ParticipantWithoutCertificateGetsNoCommandToRig:unauthenticated:133"
     "ParticipantFromAnotherCaGetsNoCommandToRig:foreign_ca:134"
     "ParticipantWithoutWritePermissionGetsNoCommandToRig:unpermitted:135"
-    "WireCarriesNoClearTextTopicTypeOrFieldWithSecureProfile:wire:136")
+    "WireCarriesNoClearTextTopicTypeOrFieldWithSecureProfile:wire:136"
+    "StarvedReaderIsRecreatedWithSecureProfileOnly:heal:161")
 foreach(_case IN LISTS _tt_security_cases)
   string(REPLACE ":" ";" _parts "${_case}")
   list(GET _parts 0 _name)

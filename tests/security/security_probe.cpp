@@ -8,6 +8,12 @@
 //   tt_security_probe watch --seconds S --seq-base B --seq-span N [DDS options]
 //       Reads tt/rig/state for S seconds and counts the distinct RigState.last_command_seq values in
 //       [B, B+N): the rig's own report of which commands it applied.
+//   tt_security_probe heal --writer-profile NAME [--silent S] [DDS options]
+//       tt::dds's starved-reader healing (ReaderBase::heal_if_starved): in one process, a tt/rig/state writer
+//       (participant profile NAME of the same file) that stays silent for S seconds, then writes at 100 Hz for
+//       2 s, and a reader (the DDS options' profile) attached to a WaitLoop; then a second reader made while
+//       the writer writes. Reports the first reader's recreations, when the first one happened, the samples
+//       each reader took, and whether the second one was recreated.
 //
 // Both print one JSON object on stdout (the test reads it) and log to stderr. Exit 0 when the probe ran to the
 // end (whether or not a participant or writer could be created: that is a result, reported in the JSON),
@@ -15,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -37,6 +44,7 @@
 #include "tt/dds/options.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/dds/shutdown.hpp"
+#include "tt/dds/wait_loop.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/topics.hpp"
@@ -49,6 +57,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage = R"(tt_security_probe write --seconds S --seq-base B --writer-id ID [--rate HZ] [--length M,M,M]
 tt_security_probe watch --seconds S --seq-base B --seq-span N
+tt_security_probe heal --writer-profile NAME [--silent S]
   plus the DDS options --profile-file FILE --profile NAME --domain ID
 )";
 
@@ -186,6 +195,57 @@ json run_watch(const tt::dds::DdsOptions& dds, tt::cli::Args& args) {
               {"last_applied", applied.empty() ? 0 : *applied.rbegin()}};
 }
 
+json run_heal(const tt::dds::DdsOptions& dds, tt::cli::Args& args) {
+  tt::dds::DdsOptions writer_dds = dds;
+  writer_dds.profile = args.string("--writer-profile", "");
+  const double silent_s = args.positive("--silent", 5.0);
+  args.finish();
+  if (writer_dds.profile.empty()) throw std::invalid_argument("heal: --writer-profile is required");
+
+  const std::string topic{tt::topics::kRigState};
+  tt::dds::Participant writer_participant{writer_dds, "tt-heal-writer"};
+  tt::dds::Participant reader_participant{dds, "tt-heal-reader"};
+  tt::dds::Writer<tt::RigStatePubSubType> writer{writer_participant, topic};
+  tt::dds::Reader<tt::RigStatePubSubType> reader{reader_participant, topic};
+  std::optional<tt::dds::Reader<tt::RigStatePubSubType>> control;
+  tt::dds::WaitLoop loop;
+  std::uint64_t taken = 0, control_taken = 0;
+  loop.on_data(reader, [&] { taken += reader.take_all([](const tt::RigState&, const fdds::SampleInfo&) {}); });
+
+  const auto start = Clock::now();
+  bool writing = false;
+  double first_recreation_s = -1;
+  loop.every(std::chrono::milliseconds(10), [&] {
+    if (first_recreation_s < 0 && reader.recreations() > 0)
+      first_recreation_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!writing) return;
+    tt::RigState s;
+    s.header().stamp_ns(tt::dds::wall_now_ns());
+    writer.write(s);
+  });
+  const auto seconds = [](double s) { return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s)); };
+  loop.run_until({}, seconds(silent_s));
+  const int recreations_silent = reader.recreations();
+  const int matched_silent = reader.matched_writers();
+  writing = true;
+  loop.run_until({}, seconds(2.0));
+  const std::uint64_t taken_writing = taken;
+  control.emplace(reader_participant, topic);
+  loop.on_data(*control, [&] { control_taken += control->take_all([](const tt::RigState&, const fdds::SampleInfo&) {}); });
+  loop.run_until({}, seconds(3.0));
+  return json{{"mode", "heal"},
+              {"profile", dds.profile},
+              {"silent_s", silent_s},
+              {"matched_while_silent", matched_silent},
+              {"recreations_while_silent", recreations_silent},
+              {"first_recreation_s", first_recreation_s},
+              {"taken_while_writing", taken_writing},
+              {"recreations", reader.recreations()},
+              {"control_taken", control_taken},
+              {"control_recreations", control->recreations()},
+              {"written", writer.last_seq()}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,7 +265,8 @@ int main(int argc, char** argv) {
     json result;
     if (mode == "write") result = run_write(dds, args);
     else if (mode == "watch") result = run_watch(dds, args);
-    else throw std::invalid_argument("unknown mode '" + mode + "' (write or watch)");
+    else if (mode == "heal") result = run_heal(dds, args);
+    else throw std::invalid_argument("unknown mode '" + mode + "' (write, watch or heal)");
     std::printf("%s\n", result.dump().c_str());
     std::fflush(stdout);
     return 0;

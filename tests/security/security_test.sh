@@ -9,6 +9,9 @@
 #   unpermitted      one with a valid certificate whose permissions do not grant tt/ik/command: 0
 #   wire             tcpdump on lo during a secure and a local eq. 31 run: no topic, type, goal id or writer id
 #                    in clear text with the secure profile, all of them with the local one
+#   heal             tt::dds's starved-reader healing (the cure of the start-up key-exchange fault): a matched
+#                    tt/rig/state reader that gets nothing is recreated after 2 s with the secure profile, the
+#                    replacement receives, a fed reader is left alone; never with the local profile or when off
 # The attack cases count what the rig applied from its own report (RigState.last_command_seq, read by an
 # authorised watcher) in the attacker's seq range, and end with a positive control on the same rig: tt-ik's
 # certificate gets its commands applied (so a zero is not a broken counter).
@@ -360,7 +363,44 @@ case_wire() {
   pass
 }
 
+# ----------------------------------------------------------------------------------------------------------
+case_heal() {
+  local ks="$work/ks" out
+  keystore "$ks"
+  # A writer that stays silent looks, to its reader, exactly like the writer of the start-up fault (matched,
+  # nothing arrives on a topic whose writers always publish), so the probe plays that fault on purpose.
+  out="$("$bin/tt_security_probe" heal --writer-profile tt_secure_twin --silent 6 --profile-file "$ks/secure.xml" \
+          --profile tt_secure_planner --domain "$domain" 2>"$work/heal-secure.log")" || fail "heal probe (secure): exit $?"
+  log "secure: $out"
+  [ "$(jq .matched_while_silent <<<"$out")" -eq 1 ] || fail "secure: the silent writer was not matched: $out"
+  jq -e '.recreations_while_silent >= 1 and .recreations_while_silent <= 2' <<<"$out" >/dev/null ||
+    fail "secure: a matched reader that got nothing for 6 s was not recreated once or twice: $out"
+  # Not before the 2 s wait (measured from a point just after the reader was made).
+  jq -e '.first_recreation_s >= 1.9 and .first_recreation_s < 3.5' <<<"$out" >/dev/null ||
+    fail "secure: first recreation not about 2 s after creation: $out"
+  grep -q "warning.*reader of 'tt/rig/state' starved.*recreating" "$work/heal-secure.log" ||
+    fail "secure: the recreation was not logged at warning level"
+  # The replacement is attached to the loop and receives (100 Hz for 2 s), and a reader that gets its data is
+  # never recreated.
+  jq -e '.taken_while_writing > 100 and .control_taken > 100 and .control_recreations == 0 and .recreations == .recreations_while_silent' \
+    <<<"$out" >/dev/null || fail "secure: the recreated reader or the control reader misbehaved: $out"
+
+  out="$(TT_DDS_HEAL_AFTER_S=0 "$bin/tt_security_probe" heal --writer-profile tt_secure_twin --silent 4 \
+          --profile-file "$ks/secure.xml" --profile tt_secure_planner --domain "$domain" 2>"$work/heal-off.log")" ||
+    fail "heal probe (off): exit $?"
+  log "off: $out"
+  jq -e '.recreations == 0 and .taken_while_writing > 100' <<<"$out" >/dev/null || fail "TT_DDS_HEAL_AFTER_S=0 did not turn healing off: $out"
+
+  local local_xml="$src/deploy/profiles/local.xml"
+  out="$("$bin/tt_security_probe" heal --writer-profile tt_local --silent 4 --profile-file "$local_xml" \
+          --profile tt_local --domain "$domain" 2>"$work/heal-local.log")" || fail "heal probe (local): exit $?"
+  log "local: $out"
+  jq -e '.recreations == 0 and .taken_while_writing > 100 and .control_taken > 100' <<<"$out" >/dev/null ||
+    fail "local: a reader was recreated without the secure profile, or got nothing: $out"
+  pass
+}
+
 case "$case_name" in
-  keystore|builtin|loop|unauthenticated|foreign_ca|unpermitted|wire) "case_$case_name" ;;
+  keystore|builtin|loop|unauthenticated|foreign_ca|unpermitted|wire|heal) "case_$case_name" ;;
   *) fail "unknown case '$case_name'" ;;
 esac

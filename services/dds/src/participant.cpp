@@ -12,6 +12,16 @@ namespace tt::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 namespace detail {
+std::size_t ParticipantEntities::remote_writers_of(std::string_view topic,
+                                                   std::chrono::steady_clock::time_point before) const {
+  std::lock_guard lock{discovery_mutex};
+  std::size_t n = 0;
+  for (const auto& [guid, writer] : remote_writers) {
+    if (writer.topic == topic && writer.discovered_at <= before) ++n;
+  }
+  return n;
+}
+
 ParticipantEntities::~ParticipantEntities() {
   if (participant == nullptr) return;
   // Contained entities first (writers, readers, topics, publisher, subscriber): Fast DDS refuses to delete a
@@ -28,6 +38,41 @@ ParticipantEntities::~ParticipantEntities() {
 namespace {
 
 std::mutex g_profiles_mutex;
+
+// Records the remote writers discovery reports; nothing else. Installed with StatusMask::none(), so every
+// entity status still reaches the entities' own status conditions (WaitLoop) and no callback runs user code
+// on a Fast DDS thread.
+class DiscoveryListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(detail::ParticipantEntities& entities) : entities_{entities} {}
+
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    std::lock_guard lock{entities_.discovery_mutex};
+    switch (info.status) {
+      case Info::DISCOVERED_WRITER:
+        entities_.remote_writers.insert_or_assign(
+            info.info.guid(),
+            detail::ParticipantEntities::RemoteWriter{info.info.topicName().to_string(), std::chrono::steady_clock::now()});
+        break;
+      case Info::REMOVED_WRITER:
+        entities_.remote_writers.erase(info.info.guid());
+        break;
+      case Info::CHANGED_QOS_WRITER:
+        break;
+    }
+  }
+
+ private:
+  detail::ParticipantEntities& entities_;
+};
+
+bool has_security(const fdds::DomainParticipantQos& qos) {
+  for (const auto& property : qos.properties().properties()) {
+    if (property.name() == "dds.sec.auth.plugin" && !property.value().empty()) return true;
+  }
+  return false;
+}
 
 // Fast DDS must see the XML before anything reads a default QoS, or is_default_profile is ignored: load
 // first, create afterwards. Returns the file loaded explicitly (empty when only Fast DDS's own defaults).
@@ -81,7 +126,10 @@ Participant::Participant(const DdsOptions& options, std::string name)
     throw DdsError("dds: no participant profile '" + options.profile + "' in " + describe(file));
   }
   qos.name(entities_->name);
-  entities_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  entities_->secure = has_security(qos);
+  entities_->listener = std::make_unique<DiscoveryListener>(*entities_);
+  entities_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos,
+                                                       entities_->listener.get(), fdds::StatusMask::none());
   if (entities_->participant == nullptr) {
     throw DdsError("dds: could not create participant '" + entities_->name + "' in domain " +
                    std::to_string(options.domain_id) + " from profile '" + options.profile +

@@ -12,6 +12,8 @@ using SteadyClock = std::chrono::steady_clock;
 namespace {
 // With nothing periodic the loop still wakes this often; harmless, and bounds the cost of any missed wake-up.
 constexpr auto kIdleWake = std::chrono::milliseconds{500};
+// How often the loop looks for starved readers (secure profile only; ReaderBase::heal_if_starved).
+constexpr auto kHealCheck = std::chrono::milliseconds{250};
 
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds t) {
   const auto ns = std::max<std::int64_t>(0, t.count());
@@ -51,6 +53,24 @@ void WaitLoop::repoint(ReaderBase& from, ReaderBase& to) noexcept {
   for (auto& entry : readers_) {
     if (entry.reader == &from) entry.reader = &to;
   }
+}
+
+void WaitLoop::detach_condition(ReaderBase& reader) noexcept { wait_set_.detach_condition(reader.status_condition()); }
+
+void WaitLoop::attach_condition(ReaderBase& reader) noexcept {
+  if (wait_set_.attach_condition(reader.status_condition()) != ReturnCode_t::RETCODE_OK) {
+    spdlog::error("dds: could not attach the new reader of '{}' to the wait loop", reader.topic_name());
+  }
+  // Data that reached the new reader before this is not lost: its condition is still triggered, so the next
+  // wait returns at once.
+}
+
+void WaitLoop::heal_starved_readers() {
+  const auto now = SteadyClock::now();
+  if (now < next_heal_check_) return;
+  next_heal_check_ = now + kHealCheck;
+  // Index loop: healing does not change readers_, but a reader's attachments, which spin_once reads afresh.
+  for (std::size_t i = 0; i < readers_.size(); ++i) readers_[i].reader->heal_if_starved(now);
 }
 
 WaitLoop::ReaderEntry& WaitLoop::entry_for(ReaderBase& reader) {
@@ -128,6 +148,7 @@ void WaitLoop::spin_once(SteadyClock::time_point wake_by) {
     }
     if (stopped()) return;
   }
+  heal_starved_readers();
 }
 
 bool WaitLoop::run_until(const std::function<bool()>& done, std::chrono::nanoseconds timeout) {

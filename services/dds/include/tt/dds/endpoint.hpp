@@ -120,7 +120,25 @@ class ReaderBase {
   [[nodiscard]] const eprosima::fastdds::dds::LivelinessChangedStatus& liveliness() const noexcept {
     return liveliness_;
   }
+  /// The DataReader; a starved reader is replaced (heal_if_starved), so do not keep the reference.
   [[nodiscard]] eprosima::fastdds::dds::DataReader& native() noexcept { return *reader_; }
+
+  /// Samples with data taken since this reader (or its last replacement) was created.
+  [[nodiscard]] std::uint64_t samples_taken() const noexcept { return samples_taken_; }
+  /// Times the DataReader was replaced because it was starved.
+  [[nodiscard]] int recreations() const noexcept { return recreations_; }
+
+  /// With the secure profile only (Fast DDS 2.9's endpoint key exchange, deploy/security/README.md): replaces
+  /// the DataReader (new GUID, so a new key exchange with every writer) when, `starved_after()` after it was
+  /// created and after a remote writer of its topic was discovered, it has matched fewer writers than were
+  /// discovered, or, on a topic whose writers always publish (tt/rig/description, tt/rig/state, tt/health),
+  /// has received nothing. Logged at warning level; at most kMaxRecreations times, the wait doubling each time.
+  /// WaitLoop calls it for the readers attached to it; call it yourself for a reader you poll. True when the
+  /// reader was replaced. Never throws (a replacement that cannot be created keeps the old reader).
+  bool heal_if_starved(std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now());
+  /// The first wait of heal_if_starved: TT_DDS_HEAL_AFTER_S (seconds; 0 turns healing off), default 2 s.
+  [[nodiscard]] static std::chrono::milliseconds starved_after();
+  static constexpr int kMaxRecreations = 5;
 
  protected:
   ReaderBase(Participant& participant, std::string topic_name,
@@ -129,13 +147,24 @@ class ReaderBase {
   bool take_raw(void* sample, eprosima::fastdds::dds::SampleInfo& info);
 
  private:
+  /// Creates a new DataReader with the same topic and QoS, moves the wait loops' attachments to it, deletes the
+  /// old one. False (old reader kept) when Fast DDS refuses the new one.
+  bool recreate();
+
   std::shared_ptr<detail::ParticipantEntities> entities_;
   std::string topic_name_;
+  eprosima::fastdds::dds::Topic* topic_{nullptr};
+  eprosima::fastdds::dds::DataReaderQos qos_{};
   eprosima::fastdds::dds::DataReader* reader_{nullptr};
   std::vector<WaitLoop*> loops_;  // loops this reader is attached to; they are told when it goes away
   friend class WaitLoop;
   eprosima::fastdds::dds::RequestedDeadlineMissedStatus deadline_missed_{};
   eprosima::fastdds::dds::LivelinessChangedStatus liveliness_{};
+  bool always_published_{false};  // a topic whose writers always have data for a matched reader
+  std::chrono::steady_clock::time_point created_at_{};
+  std::chrono::milliseconds starved_after_{};
+  std::uint64_t samples_taken_{0};
+  int recreations_{0};
 };
 
 /// Reader of one topic.

@@ -2,12 +2,16 @@
 // A DomainParticipant created from a named XML profile, with the one Publisher and Subscriber that every
 // writer and reader of the process uses, and the topics they share.
 
+#include <chrono>
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -35,6 +39,23 @@ struct ParticipantEntities {
   eprosima::fastdds::dds::Subscriber* subscriber{nullptr};
   std::mutex mutex;  // guards topics and the entity factories
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics;
+
+  /// True when the participant runs the DDS Security plugins (the secure profile).
+  bool secure{false};
+  /// Remote writers as discovery (SEDP) announced them, with the time they were announced: with the secure
+  /// profile that is after authentication, so a reader that has not matched such a writer some time later, or
+  /// has matched it and got nothing, is missing its keys (deploy/security/README.md; ReaderBase::heal_if_starved).
+  struct RemoteWriter {
+    std::string topic;
+    std::chrono::steady_clock::time_point discovered_at;
+  };
+  mutable std::mutex discovery_mutex;  // guards remote_writers (written on a Fast DDS discovery thread)
+  std::map<eprosima::fastrtps::rtps::GUID_t, RemoteWriter> remote_writers;
+  /// Remote writers of `topic` announced no later than `before`.
+  [[nodiscard]] std::size_t remote_writers_of(std::string_view topic,
+                                              std::chrono::steady_clock::time_point before) const;
+  /// Set before the participant is created, destroyed after it (members outlive the destructor's body).
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> listener;
 };
 }  // namespace detail
 

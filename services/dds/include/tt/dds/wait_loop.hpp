@@ -67,6 +67,9 @@ class WaitLoop {
   friend class ReaderBase;
   void forget(ReaderBase& reader) noexcept;                        // reader is going away
   void repoint(ReaderBase& from, ReaderBase& to) noexcept;         // reader was moved
+  void detach_condition(ReaderBase& reader) noexcept;              // reader replaces its DataReader:
+  void attach_condition(ReaderBase& reader) noexcept;              //   before and after
+  void heal_starved_readers();                                     // ReaderBase::heal_if_starved, throttled
   void spin_once(std::chrono::steady_clock::time_point wake_by);
 
   ShutdownSignal& shutdown_;
@@ -77,6 +80,7 @@ class WaitLoop {
   std::vector<Periodic> periodic_;
   std::atomic<bool> stop_{false};
   std::uint64_t overruns_{0};
+  std::chrono::steady_clock::time_point next_heal_check_{};
 };
 
 }  // namespace tt::dds
