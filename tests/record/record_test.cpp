@@ -1,10 +1,12 @@
 // tt-record and tt-replay between real processes (label dds/replay), checked against an independent reader
-// (Foxglove's Node libraries) and against the samples this test published. Domains 50..55.
+// (Foxglove's Node libraries) and against the samples this test published. Domains 50..56.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -362,6 +364,68 @@ TEST_F(BadFile, BadCrcNotMcapAndUnknownSchemaGiveAClearMessage) {
     EXPECT_EQ(node_check(crc, false).first, 2);
     EXPECT_EQ(node_check(text, false).first, 2);
   }
+}
+
+// A recorder killed without warning (SIGKILL: no handler, no summary, no footer) loses at most its last
+// --chunk-duration (+ one 0.1 s tick): the intact part of the file holds, value for value and in order, every
+// message published until then. The stream (200 RigStates/s, ~70 kB/s) never fills a 1 MiB chunk in the run,
+// so without the time bound nothing at all would be on disk.
+TEST(RecordCrash, SigkillLosesAtMostTheLastChunkDuration) {
+  using SteadyClock = std::chrono::steady_clock;
+  constexpr double kChunkDuration = 0.5;
+  const fs::path file = work_dir() / "killed.mcap";
+  tt::test::Process recorder{with({TT_RECORD_EXE, "--out", file.string(), "--topics", std::string{tt::topics::kRigState},
+                                   "--chunk-duration", std::to_string(kChunkDuration), "--description-wait", "0"},
+                                  dds_args(56)),
+                             work_dir() / "killed.log"};
+  tt::dds::Participant participant{dds(56), "tt-record-crash-publisher"};
+  tt::dds::Writer<tt::RigStatePubSubType> writer{participant, std::string{tt::topics::kRigState}};
+  ASSERT_TRUE(writer.wait_for_readers(1, 15s)) << recorder.output();
+
+  std::vector<tt::RigState> sent;
+  std::vector<SteadyClock::time_point> sent_at;
+  const auto start = SteadyClock::now();
+  for (std::uint64_t k = 0; SteadyClock::now() - start < 3s; ++k) {
+    tt::RigState sample = tt::test::make_sample<tt::RigState>(k);
+    sample.header().stamp_ns(static_cast<std::int64_t>(k));
+    ASSERT_TRUE(writer.write(sample));  // fills header.seq and writer_id
+    sent.push_back(sample);
+    sent_at.push_back(SteadyClock::now());
+    std::this_thread::sleep_for(5ms);
+  }
+  const auto killed_at = SteadyClock::now();
+  recorder.signal(SIGKILL);
+  ASSERT_TRUE(recorder.wait(5s));
+
+  const auto r = tt::mcap::Reader::open(file);
+  EXPECT_FALSE(r.intact()) << "a killed recorder wrote no footer, so the file must read as damaged";
+  std::vector<const tt::mcap::Message*> recovered;
+  for (const auto& m : r.messages())
+    if (r.channels().at(m.channel_id).topic == tt::topics::kRigState) recovered.push_back(&m);
+  ASSERT_LE(recovered.size(), sent.size());
+  for (std::size_t i = 0; i < recovered.size(); ++i) {
+    // Compared as values: CDR's alignment padding is not initialised by the serializer, so the bytes of two
+    // serializations of one sample may differ there.
+    tt::mcap::Bytes cdr = recovered[i]->data;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload;
+    payload.data = cdr.data();
+    payload.length = static_cast<std::uint32_t>(cdr.size());
+    payload.max_size = payload.length;
+    tt::RigState got;
+    const bool decoded = tt::RigStatePubSubType{}.deserialize(&payload, &got);
+    payload.data = nullptr;  // not the payload's to free
+    ASSERT_TRUE(decoded) << "message " << i;
+    ASSERT_EQ(got, sent[i]) << "message " << i << " is not the one published";
+  }
+  // Published before this instant, the message must be on disk: the time bound, one tick of the recorder's
+  // 0.1 s timer, and 0.15 s for delivery and scheduling on a loaded machine.
+  const auto must_have = killed_at - std::chrono::duration<double>(kChunkDuration + 0.1 + 0.15);
+  const auto due = static_cast<std::size_t>(
+      std::count_if(sent_at.begin(), sent_at.end(), [&](SteadyClock::time_point t) { return t < must_have; }));
+  EXPECT_GE(recovered.size(), due) << "of " << sent.size() << " published\n" << recorder.output();
+  EXPECT_GT(due, 0U) << "the stream ran 3 s: over 2 s of it was due";
+  std::printf("SIGKILL after %zu messages: %zu recovered (%.2f s of the stream lost)\n", sent.size(),
+              recovered.size(), static_cast<double>(sent.size() - recovered.size()) * 3.0 / static_cast<double>(sent.size()));
 }
 
 TEST(RecordCli, BadOptionsAreRefusedWithAMessage) {

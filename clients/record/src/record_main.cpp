@@ -11,13 +11,16 @@
 
 namespace {
 constexpr const char* kUsage = R"(usage: tt-record [--out FILE] [--topics a,b] [--duration S] [--chunk-size BYTES]
-                 [--compression zstd|lz4|none] [--progress S] [--description-wait S] [DDS options]
+                 [--chunk-duration S] [--compression zstd|lz4|none] [--progress S] [--description-wait S]
+                 [DDS options]
 
 Records the tt/ topics (all, or those of --topics) into an MCAP file (default tt.mcap), until --duration
 seconds have passed or SIGINT/SIGTERM; either way the file is finished and valid. Each message is the CDR
 sample as it travelled (encapsulation header included); log time = reception, publish time = the writer's
 source timestamp, both ns since the Unix epoch. The RigDescription is recorded first: other topics are held
-back up to --description-wait seconds (default 2; 0: do not wait) until it arrives.
+back up to --description-wait seconds (default 2; 0: do not wait) until it arrives. A chunk is written out
+when it reaches --chunk-size bytes (default 1 MiB) or has been open --chunk-duration seconds (default 1): a
+crash of the recorder loses at most that last stretch, and the intact part stays readable (tt-replay).
 )";
 }  // namespace
 
@@ -47,6 +50,8 @@ int main(int argc, char** argv) {
       }
       options.chunk_size = bytes;
     }
+    options.chunk_duration = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(args.positive("--chunk-duration", 1.0)));
     options.compression = tt::mcap::parse_compression(args.string("--compression", "zstd"));
     options.progress_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(args.positive("--progress", 5.0)));

@@ -1,5 +1,8 @@
 #include "recorder.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include <spdlog/spdlog.h>
 
 #include "tt/msgs/topics.hpp"
@@ -41,28 +44,58 @@ Recorder::Recorder(RecorderOptions options, std::shared_ptr<spdlog::logger> log)
                  std::chrono::duration<double>(options_.description_wait).count());
       release_held();
     }
+    flush_old_chunk();
     if (std::chrono::steady_clock::now() - last_progress_ >= options_.progress_period) progress();
   });
 }
 
+void Recorder::flush_old_chunk() {
+  if (writer_.open_chunk_bytes() == 0) {
+    chunk_open_since_.reset();
+    return;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!chunk_open_since_) chunk_open_since_ = now;
+  if (now - *chunk_open_since_ >= options_.chunk_duration) {
+    writer_.flush();
+    chunk_open_since_.reset();
+  }
+}
+
 void Recorder::drain(Topic& topic) {
+  // A keyed topic (tt/plan/goal_status) hands out what it has instance by instance, not in arrival order:
+  // the batch is put back in the order it was published (source timestamp, then the writer's sequence
+  // number) before it is written, so that a replay publishes it in that order too.
+  struct Taken {
+    std::uint64_t publish_time;
+    std::uint64_t sequence;
+    RawSample sample;
+  };
+  std::vector<Taken> batch;
   RawSample sample;
   eprosima::fastdds::dds::SampleInfo info;
   while (topic.reader->take(sample, info)) {
-    const std::uint64_t log_time = wall_ns();
     const auto& ts = info.source_timestamp;
     const std::uint64_t publish_time =
         ts.seconds() < 0 ? 0 : static_cast<std::uint64_t>(ts.seconds()) * 1'000'000'000U + ts.nanosec();
+    batch.push_back({publish_time, info.sample_identity.sequence_number().to64long(), std::move(sample)});
+    sample = RawSample{};
+  }
+  std::stable_sort(batch.begin(), batch.end(), [](const Taken& a, const Taken& b) {
+    return a.publish_time != b.publish_time ? a.publish_time < b.publish_time : a.sequence < b.sequence;
+  });
+  const std::uint64_t log_time = wall_ns();
+  for (Taken& t : batch) {
     ++topic.count;
     if (holding_ && &topic != &topics_.front()) {
-      held_.push_back({topic.channel, log_time, publish_time, std::move(sample.cdr)});
+      held_.push_back({topic.channel, log_time, t.publish_time, std::move(t.sample.cdr)});
       if (held_.size() >= kMaxHeld) {
         log_->warn("{} messages held back waiting for a RigDescription: recording without it first", held_.size());
         release_held();
       }
       continue;
     }
-    writer_.write(topic.channel, log_time, publish_time, sample.cdr);
+    writer_.write(topic.channel, log_time, t.publish_time, t.sample.cdr);
     if (holding_) release_held();  // the description is written: now what came before it
   }
 }

@@ -25,6 +25,9 @@ struct RecorderOptions {
   std::vector<std::string> topics;  ///< empty: every tt/ topic
   std::optional<std::chrono::nanoseconds> duration;  ///< none: until SIGINT/SIGTERM
   std::uint64_t chunk_size{1024 * 1024};
+  /// The open chunk is written out (and the file flushed to the OS) once it has been open this long, so a
+  /// crash of the recorder (SIGKILL, OOM kill) loses at most this much of the recording, plus one 0.1 s tick.
+  std::chrono::nanoseconds chunk_duration{std::chrono::seconds{1}};
   mcap::Compression compression{mcap::Compression::zstd};
   std::chrono::nanoseconds progress_period{std::chrono::seconds{5}};
   /// How long messages of other topics are held back, at the start, so that the RigDescription (transient
@@ -65,6 +68,7 @@ class Recorder {
   void drain(Topic& topic);
   void release_held();
   void progress();
+  void flush_old_chunk();
 
   RecorderOptions options_;
   std::shared_ptr<spdlog::logger> log_;
@@ -78,6 +82,7 @@ class Recorder {
   std::chrono::steady_clock::time_point started_;
   std::uint64_t last_progress_messages_{0};
   std::chrono::steady_clock::time_point last_progress_;
+  std::optional<std::chrono::steady_clock::time_point> chunk_open_since_;  // first tick that saw it open
 };
 
 }  // namespace tt::record

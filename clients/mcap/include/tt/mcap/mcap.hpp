@@ -168,6 +168,8 @@ class Writer {
   /// Bytes in the file so far (the open chunk not included).
   [[nodiscard]] std::uint64_t bytes_written() const noexcept { return offset_; }
   [[nodiscard]] bool closed() const noexcept { return closed_; }
+  /// Uncompressed bytes of the open chunk: what a crash now would lose (0 after flush()).
+  [[nodiscard]] std::uint64_t open_chunk_bytes() const noexcept { return chunk_records_.size(); }
 
  private:
   void write_bytes(ByteView bytes);
