@@ -130,6 +130,8 @@ int run_host(const fs::path& file, const std::string& host_name, bool dry_run,
   log_deployment(deployment);
   if (dry_run) {
     folder.keep();
+    spdlog::info("dry run: the rendered profile is kept for inspection in {}; remove it when done",
+                 folder.path().string());
     std::printf("profile file: %s\n", profile.c_str());
     print_processes(deployment);
     return 0;
