@@ -77,6 +77,8 @@ profile="$(sed -n 's/^profile file: //p' <<<"$out")"
 check "--dry-run --host ctl is accepted" '[ $rc -eq 0 ]'
 check "... prints the rendered profile, in the runtime folder" '[ -f "$profile" ] && [[ "$profile" == "$XDG_RUNTIME_DIR"/tt-launch-rig-lab-ctl-*/profile.xml ]]'
 check "... which whitelists the host's address" 'grep -q "<address>10.231.0.20</address>" "$profile"'
+check "... and warns that this machine is not that host (10.231.0.20 is nowhere here)" \
+  'grep -q "host .ctl.: not an address of this machine: 10.231.0.20 (wrong --host?)" "$work/host-ctl.err"'
 check "... then the processes, IK and planner (the backup server moved to ds2)" \
   '[ "$(sed 1d <<<"$out")" = "$(printf "ik: tt-ik --mode dynamic\nplanner: tt-planner")" ]'
 out="$("$launch" --dry-run --host ds2 "$work/hosts.json" 2>/dev/null)"; rc=$?

@@ -1,6 +1,9 @@
 // tt-launch: runs the processes of a deployment file, or of one host of an installation file, together
 // (deploy/README.md, deploy/multihost/README.md).
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -9,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -99,6 +103,35 @@ std::string joined_host_names(const tt::launch::Installation& installation) {
   return names;
 }
 
+/// The IPv4 addresses of this machine's interfaces (empty if they cannot be listed).
+std::set<std::string> local_ipv4_addresses() {
+  std::set<std::string> addresses;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return addresses;
+  for (const ifaddrs* a = list; a != nullptr; a = a->ifa_next) {
+    if (a->ifa_addr == nullptr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN];
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) != nullptr) addresses.insert(text);
+  }
+  ::freeifaddrs(list);
+  return addresses;
+}
+
+/// A host whose addresses this machine does not have gets a whitelist that matches no interface here: its
+/// participants would open no socket and discover nothing. Most likely the wrong --host; said, not refused,
+/// since a dry run on another machine is legitimate.
+void warn_if_not_this_host(const tt::launch::InstallationHost& host) {
+  const std::set<std::string> local = local_ipv4_addresses();
+  if (local.empty()) return;
+  std::string missing;
+  for (const std::string& a : host.addresses)
+    if (local.count(a) == 0) missing += (missing.empty() ? "" : ", ") + a;
+  if (!missing.empty())
+    spdlog::warn("host '{}': not an address of this machine: {} (wrong --host?); the profile whitelists only the "
+                 "host's addresses, so its participants would not reach the network", host.name, missing);
+}
+
 int render(const fs::path& file, const std::optional<std::string>& host, const fs::path& out_dir) {
   const tt::launch::Installation installation = tt::launch::load_installation(file);
   for (const auto& h : installation.hosts) {
@@ -117,6 +150,7 @@ int run_host(const fs::path& file, const std::string& host_name, bool dry_run,
   if (host.processes.empty() && installation.servers_on(host).empty())
     throw std::invalid_argument(file.string() + ": hosts: host \"" + host.name +
                                 "\" carries neither processes nor a discovery server: nothing to run");
+  warn_if_not_this_host(host);
   RuntimeFolder folder(installation.name + "-" + host.name);
   const fs::path profile = folder.path() / "profile.xml";
   {
