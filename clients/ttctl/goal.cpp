@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -51,6 +52,9 @@ options of every kind:
   --payload KG      mass carried at the centroid during the goal (default 0)
   --wait            follow the goal until it ends (succeeded, aborted, cancelled, rejected); without it,
                     return after the planner's first answer (accepted, executing or rejected)
+  --wait-ready S    while the planner refuses the goal because the loop is not ready yet (no rig state or
+                    description, the rig not yet enabled, no IK service ready), send it again, for up to S s;
+                    those refusals are logged, not printed; past S the last one is the answer (exit 4)
 Positions in the base frame [m], times [s]. --timeout bounds the wait for the planner's first answer; with
 --wait the goal is then followed until it ends, or until the planner goes away.
 exit status: 0 accepted/executing (no --wait) or succeeded; 3 no planner answered within --timeout, or the
@@ -133,16 +137,30 @@ struct FollowResult {
   std::optional<tt::GoalStatus> last{};
 };
 
+// A refusal that says the loop is still coming up (the planner's wording): --wait-ready sends the goal again.
+bool refused_as_not_ready(const tt::GoalStatus& status) {
+  const std::string& why = status.reason();
+  return status.state() == tt::GOAL_STATE_REJECTED &&
+         (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0 ||
+          why.rfind("no IK service ready", 0) == 0);
+}
+
 // Prints every status of `goal_id` as a JSON line: until the first one (bounded by first_deadline), then, when
-// `until_terminal`, until the goal ends or the planner's writer is gone.
+// `until_terminal`, until the goal ends or the planner's writer is gone. A first answer for which `hold_back`
+// is true ends the follow without being printed.
 FollowResult follow(StatusReader& statuses, const std::string& goal_id, Clock::time_point first_deadline,
-                    bool until_terminal) {
+                    bool until_terminal, bool (*hold_back)(const tt::GoalStatus&) = nullptr) {
   FollowResult result;
   bool finished = false;
   tt::dds::WaitLoop loop;
   loop.on_data(statuses, [&] {
     statuses.take_all([&](const tt::GoalStatus& status, const eprosima::fastdds::dds::SampleInfo&) {
       if (finished || status.goal_id() != goal_id) return;
+      if (!result.last && hold_back != nullptr && hold_back(status)) {
+        result.last = status;
+        finished = true;
+        return;
+      }
       print_json_line(tt::msgjson::to_json(status));
       result.last = status;
       if (!until_terminal || is_terminal(status.state())) finished = true;
@@ -286,18 +304,23 @@ int run_goal(const Args& args) {
   if (kind == "circle" || kind == "line") {
     parsed = parse_command_line(rest,
                                 {{"--centre", true}, {"--radii", true}, {"--height", true}, {"--period", true},
-                                 {"--periods", true}, {"--id", true}, {"--payload", true}, {"--wait", false}},
+                                 {"--periods", true}, {"--id", true}, {"--payload", true}, {"--wait", false},
+                                 {"--wait-ready", true}},
                                 common);
   } else if (kind == "move-to" || kind == "hold") {
-    parsed = parse_command_line(rest, {{"--duration", true}, {"--id", true}, {"--payload", true}, {"--wait", false}},
-                                common);
+    parsed = parse_command_line(
+        rest, {{"--duration", true}, {"--id", true}, {"--payload", true}, {"--wait", false}, {"--wait-ready", true}},
+        common);
   } else if (kind == "waypoints") {
-    parsed = parse_command_line(rest, {{"--id", true}, {"--payload", true}, {"--wait", false}}, common);
+    parsed = parse_command_line(rest, {{"--id", true}, {"--payload", true}, {"--wait", false}, {"--wait-ready", true}},
+                                common);
   } else {
     throw UsageError("unknown goal kind '" + kind + "' (circle, line, move-to, waypoints, hold)");
   }
   tt::Goal goal = build_goal(kind, parsed);
   const bool wait = parsed.has("--wait");
+  const double wait_ready_s = parsed.value("--wait-ready") ? parse_non_negative(*parsed.value("--wait-ready"), "--wait-ready")
+                                                           : 0.0;
 
   const auto deadline = Clock::now() + common.timeout;
   tt::dds::Participant participant = open_participant(common.dds);
@@ -306,12 +329,25 @@ int run_goal(const Args& args) {
     if (interrupted()) return interrupted_while("waiting for the planner");
     return no_planner(participant, common);
   }
-  goal.header().stamp_ns(tt::dds::wall_now_ns());
-  if (!endpoints.goals.write(goal)) throw std::runtime_error("the goal could not be written (see the log above)");
-  spdlog::info("goal {} ({}) sent on domain {}", goal.goal_id(), tt::msgjson::to_name(goal.kind()),
-               participant.domain_id());
-
-  const FollowResult result = follow(endpoints.statuses, goal.goal_id(), deadline, wait);
+  const auto ready_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(wait_ready_s));
+  FollowResult result;
+  std::string last_refusal;
+  for (;;) {
+    goal.header().stamp_ns(tt::dds::wall_now_ns());
+    if (!endpoints.goals.write(goal)) throw std::runtime_error("the goal could not be written (see the log above)");
+    spdlog::info("goal {} ({}) sent on domain {}", goal.goal_id(), tt::msgjson::to_name(goal.kind()),
+                 participant.domain_id());
+    const bool may_retry = wait_ready_s > 0.0 && Clock::now() < ready_deadline;
+    // Each attempt has the whole --timeout for its answer once retries are asked for.
+    result = follow(endpoints.statuses, goal.goal_id(), wait_ready_s > 0.0 ? Clock::now() + common.timeout : deadline,
+                    wait, may_retry ? &refused_as_not_ready : nullptr);
+    if (!may_retry || !result.last || !refused_as_not_ready(*result.last)) break;
+    if (result.last->reason() != last_refusal) spdlog::info("not ready yet: {}", result.last->reason());
+    last_refusal = result.last->reason();
+    if (interrupted()) return interrupted_while("waiting for the loop to be ready");
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
   switch (result.end) {
     case FollowEnd::timeout: return no_planner(participant, common);
     case FollowEnd::interrupted:

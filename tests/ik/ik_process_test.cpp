@@ -261,9 +261,9 @@ TEST(IkProcess, HealthSaysStartingUntilAValidRigDescriptionThenRunning) {
     }
   };
   ASSERT_TRUE(ik.connected()) << ik.child().output();
-  // Health comes every second: two periods without a description, all of them STARTING and saying why.
+  // Health comes every 0.25 s: 2.5 s without a description, every sample STARTING and saying why.
   watch_for([](const tt::Health&) { return false; }, 2500ms);
-  ASSERT_GE(samples.size(), 2u) << ik.child().output();
+  ASSERT_GE(samples.size(), 5u) << ik.child().output();
   for (const tt::Health& h : samples) {
     EXPECT_TRUE(h.alive());
     EXPECT_EQ(h.mode(), tt::PROCESS_MODE_STARTING);

@@ -1,5 +1,5 @@
 // tt-planner as a real process over the `local` profile, in wall time, each test in a DDS domain of its own
-// (171..175): it accepts a goal only while an IK service reports RUNNING on tt/health, names what is missing when
+// (171..175, 178): it accepts a goal only while an IK service reports RUNNING on tt/health, names what is missing when
 // it refuses one, and aborts a running goal when the IK service is lost. The test plays the rig: a RigDescription
 // and a RigState every 20 ms, enabled, at rest at the home centroid, whatever the setpoints say (so a goal
 // aborted here was aborted for the IK service, never for the rig). tt-ik is the real process, or, where the test
@@ -85,6 +85,8 @@ class PlannerIkGate : public ::testing::Test {
     });
     // The rig: enabled, at rest at home, a state every 20 ms (well inside the planner's 0.5 s rig timeout).
     loop_->every(20ms, [this] {
+      // The fake tt-ik, when there is one, says the same again every 0.2 s, as the real one does every 0.25 s.
+      if (fake_health_ && ++ticks_ % 10 == 0) fake_health_->write(fake_health_sample_);
       tt::RigState s;
       s.header().stamp_ns(tt::dds::wall_now_ns());
       s.mode(tt::RIG_MODE_ENABLED);
@@ -144,10 +146,10 @@ class PlannerIkGate : public ::testing::Test {
     return it->second.back();
   }
 
-  /// A Health writer in the test that says it is tt-ik, in `mode`, with `last_error`.
+  /// A Health writer in the test that says it is tt-ik, in `mode`, with `last_error` (now and every 0.2 s).
   void fake_ik_health(tt::ProcessMode mode, const std::string& last_error, bool alive = true) {
     if (!fake_health_) fake_health_.emplace(*participant_, std::string(tt::topics::kHealth));
-    tt::Health h;
+    tt::Health& h = fake_health_sample_;
     h.header().stamp_ns(tt::dds::wall_now_ns());
     h.process_name("tt-ik");
     h.alive(alive);
@@ -179,6 +181,8 @@ class PlannerIkGate : public ::testing::Test {
   std::optional<tt::dds::Writer<tt::GoalPubSubType>> goals_;
   std::optional<tt::dds::Reader<tt::GoalStatusPubSubType>> statuses_;
   std::optional<tt::dds::Writer<tt::HealthPubSubType>> fake_health_;
+  tt::Health fake_health_sample_;
+  unsigned ticks_{0};
   std::optional<tt::dds::WaitLoop> loop_;
   std::map<std::string, std::vector<tt::GoalStatus>> statuses_by_goal_;
   std::vector<std::string> refusals_;  ///< reasons of the not-ready refusals answer_once_ready saw
@@ -224,9 +228,42 @@ TEST_F(PlannerIkGate, AnIkServiceWhoseHealthWriterGoesAwayAbortsTheRunningGoal) 
   ASSERT_EQ(answer(hold("forever", 0.0))->state(), tt::GOAL_STATE_ACCEPTED);
   ASSERT_TRUE(wait_for("forever", tt::GOAL_STATE_EXECUTING, 5s));
   loop_->run_until([] { return false; }, 300ms);
+  const auto deleted = std::chrono::steady_clock::now();
   fake_health_.reset();  // its DataWriter deleted: the planner's reader loses that writer's liveliness
   ASSERT_TRUE(wait_for("forever", tt::GOAL_STATE_ABORTED, 5s)) << planner_->output();
-  EXPECT_TRUE(starts_with(last("forever")->reason(), "lost the IK service: tt-ik ")) << last("forever")->reason();
+  EXPECT_EQ(last("forever")->reason(), "lost the IK service: tt-ik is gone (its liveliness on tt/health was lost)");
+  // At once, not when the Health would have gone stale (3 s for a running goal).
+  EXPECT_LT(std::chrono::steady_clock::now() - deleted, 1500ms);
+}
+
+// A restarted tt-ik is a new Health writer; until the old one's liveliness lapses (seconds after a kill) both are
+// known. The newest decides: a goal sent right after a restart waits for the new instance's RUNNING.
+TEST_F(PlannerIkGate, TheNewestIkInstanceDecidesSoARestartedOneMustBeRunningFirst) {
+  start(178);
+  describe(servo_paper_rig());
+  fake_ik_health(tt::PROCESS_MODE_RUNNING, "");  // the old instance, still alive as far as DDS knows
+  ASSERT_EQ(answer(hold("before-restart", 0.2))->state(), tt::GOAL_STATE_ACCEPTED);
+  ASSERT_TRUE(wait_for("before-restart", tt::GOAL_STATE_SUCCEEDED, 10s));
+
+  tt::dds::Writer<tt::HealthPubSubType> restarted(*participant_, std::string(tt::topics::kHealth));
+  tt::Health h;
+  h.process_name("tt-ik");
+  h.alive(true);
+  h.mode(tt::PROCESS_MODE_STARTING);
+  h.last_error("waiting for the rig description");
+  ASSERT_TRUE(restarted.wait_for_readers(1, 10000ms));
+  restarted.write(h);
+  restarted.wait_for_acknowledgments(2s);
+  const std::optional<tt::GoalStatus> refused = answer(hold("right-after-restart", 0.2));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->state(), tt::GOAL_STATE_REJECTED);
+  EXPECT_EQ(refused->reason(), "no IK service ready: tt-ik is starting (waiting for the rig description)");
+
+  h.mode(tt::PROCESS_MODE_RUNNING);
+  h.last_error("");
+  restarted.write(h);
+  restarted.wait_for_acknowledgments(2s);
+  EXPECT_EQ(answer(hold("once-restarted", 0.2))->state(), tt::GOAL_STATE_ACCEPTED);
 }
 
 // The real tt-ik: the rig's description is one it refuses, so it stays STARTING (alive, but unable to serve) and
@@ -261,8 +298,9 @@ TEST_F(PlannerIkGate, RealTtIkRefusedThenReadyThenKilledMidGoal) {
   const auto killed = std::chrono::steady_clock::now();
   ik_->signal(SIGKILL);
   ik_->wait(5000ms);
-  // tt/health's reader lease is 2 s: the goal ends within that and a little.
-  ASSERT_TRUE(wait_for("described", tt::GOAL_STATE_ABORTED, 6s)) << planner_->output();
+  // Liveliness lapses about 3 s after a kill (participant lease); the goal ends then, well before its Health
+  // would count as stale for a running goal (3 x 2 s).
+  ASSERT_TRUE(wait_for("described", tt::GOAL_STATE_ABORTED, 8s)) << planner_->output();
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   EXPECT_EQ(last("described")->reason(), "lost the IK service: tt-ik is gone (its liveliness on tt/health was lost)");
   std::printf("goal aborted %.2f s after tt-ik was killed\n", took);

@@ -1,5 +1,5 @@
 # ttctl's DDS subcommands and tt::msgjson. Unit (no network): the JSON of every message type, ttctl's command
-# lines. DDS (label dds, domains 60..69): the real ttctl binary against fake planner and rig peers.
+# lines. DDS (label dds, domains 60..69, 179): the real ttctl binary against fake planner and rig peers.
 set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
 
 add_executable(tt_msgjson_test msgjson_test.cpp)

@@ -291,6 +291,45 @@ TEST(TtctlGoal, WaitFollowsTheGoalToItsEnd) {
   EXPECT_EQ(goals[0].centre_xy(), (std::array<double, 2>{0.0, 0.0}));
 }
 
+// The planner refuses goals while the loop comes up ("no IK service ready: ..."); --wait-ready sends the goal
+// again meanwhile and prints only the answer that counts. Past its bound the last refusal is the answer.
+TEST(TtctlGoal, WaitReadySendsTheGoalAgainWhileTheLoopIsNotReady) {
+  const std::string not_ready = "no IK service ready: tt-ik is starting (waiting for the rig description)";
+  {
+    std::atomic<int> seen{0};
+    FakePlanner planner{179, [&](const tt::Goal& g) {
+                          return std::vector{++seen <= 2 ? status_of(g, tt::GOAL_STATE_REJECTED, not_ready)
+                                                         : status_of(g, tt::GOAL_STATE_ACCEPTED)};
+                        }};
+    const auto run = ttctl(179, {"goal", "hold", "--id", "when-ready", "--wait-ready", "10", "--timeout", "10"});
+    EXPECT_EQ(run.exit_status, 0) << run.err;
+    const auto lines = json_lines(run);
+    ASSERT_EQ(lines.size(), 1U) << run.out;
+    EXPECT_EQ(lines[0].at("state"), "accepted");
+    EXPECT_EQ(planner.goals().size(), 3U);
+    EXPECT_NE(run.err.find("not ready yet: " + not_ready), std::string::npos) << run.err;
+  }
+  {
+    FakePlanner planner{179, [&](const tt::Goal& g) {
+                          return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready)};
+                        }};
+    const auto run = ttctl(179, {"goal", "hold", "--id", "never-ready", "--wait-ready", "0.5", "--timeout", "10"});
+    EXPECT_EQ(run.exit_status, 4) << run.err;
+    const auto lines = json_lines(run);
+    ASSERT_EQ(lines.size(), 1U) << run.out;
+    EXPECT_EQ(lines[0].at("state"), "rejected");
+    EXPECT_EQ(lines[0].at("reason"), not_ready);
+    EXPECT_GE(planner.goals().size(), 2U);
+  }
+  // Without --wait-ready the first refusal is the answer, as before.
+  FakePlanner planner{179, [&](const tt::Goal& g) {
+                        return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready)};
+                      }};
+  const auto run = ttctl(179, {"goal", "hold", "--id", "no-retry", "--timeout", "10"});
+  EXPECT_EQ(run.exit_status, 4) << run.err;
+  EXPECT_EQ(planner.goals().size(), 1U);
+}
+
 TEST(TtctlGoal, MoveToWaypointsAndHoldCarryTheirParameters) {
   FakePlanner planner{65, [](const tt::Goal& g) { return std::vector{status_of(g, tt::GOAL_STATE_ACCEPTED)}; }};
   const auto move = ttctl(65, {"goal", "move-to", "-0.05,0.02,0.45", "--duration", "2.5", "--payload", "0.3",

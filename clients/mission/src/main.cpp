@@ -42,8 +42,13 @@ Runs goals through tt-planner on a live rig and scores them (the README's main j
                           beside these as max_error_quasistatic_m
   --label TEXT            a name for this run in the summary
   --timeout S             how long to wait for the rig and the planner to answer (default 10)
+  --ready-timeout S       how long a goal is sent again while the planner refuses it because the loop is not
+                          ready yet (no rig state or description, rig not yet enabled, no IK service ready);
+                          past it tt-mission stops with exit 5 (default: --timeout)
   --max-error M           fail (exit 4) when a trajectory's max error exceeds M
   --control-period S      the loop period that counts a late state as a deadline miss (default 0.002)
+exit status: 0 every goal succeeded; 1 a goal did not succeed; 3 no rig or planner answered, or the rig did not
+enable; 4 a max error over --max-error; 5 the loop was not ready within --ready-timeout
 )";
 
 struct Options {
@@ -54,6 +59,7 @@ struct Options {
   std::string compare;
   std::string label;
   double timeout{10.0};
+  double ready_timeout{10.0};
   double max_error{-1.0};
   double control_period{0.002};
 };
@@ -154,6 +160,7 @@ class Mission {
     bool all_succeeded = true;
     for (const std::string& name : options_.goals) {
       const std::optional<tt::mission::TrajectoryScore> score = run_goal(name);
+      if (loop_not_ready_) return 5;  // nothing else can run either; said why in run_goal
       if (!score) {
         all_succeeded = false;
         continue;
@@ -267,8 +274,12 @@ class Mission {
       node_.log().error("no planner is listening for goals (is tt-planner running?)");
       return std::nullopt;
     }
-    // The planner refuses goals until it has heard from the rig; processes started together may need a moment.
-    const auto give_up = std::chrono::steady_clock::now() + timeout;
+    // The planner refuses goals until the loop is ready (it has heard from the rig, the rig is enabled, an IK
+    // service reports RUNNING); processes started together, or authenticating (secure profile), need a moment.
+    const auto give_up = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(options_.ready_timeout));
+    std::string last_not_ready;
     for (;;) {
       status_.reset();
       goals_.write(goal);
@@ -278,11 +289,20 @@ class Mission {
         return std::nullopt;
       }
       // "no rig ...": the planner has not heard from the rig yet; "the rig is disabled": our enable and the goal
-      // raced (two writers, no order between them) and the planner has not seen the enabled state yet.
+      // raced (two writers, no order between them) and the planner has not seen the enabled state yet; "no IK
+      // service ready": tt-ik is not up, or still waits for the rig description.
       const std::string& why = status_->reason();
       const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED &&
-                             (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0);
-      if (!not_ready || std::chrono::steady_clock::now() > give_up) break;
+                             (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0 ||
+                              why.rfind("no IK service ready", 0) == 0);
+      if (!not_ready) break;
+      if (why != last_not_ready) node_.log().info("goal '{}' refused for now, sending it again: {}", goal_id_, why);
+      last_not_ready = why;
+      if (std::chrono::steady_clock::now() > give_up) {
+        node_.log().error("the loop was not ready within --ready-timeout {} s: {}", options_.ready_timeout, why);
+        loop_not_ready_ = true;
+        return std::nullopt;
+      }
       node_.loop().run_until([] { return false; }, 200ms);
     }
     // A goal lasts its lead-in, ramps and periods; in wall time that is real seconds, in sim time less.
@@ -357,6 +377,7 @@ class Mission {
   std::optional<tt::GoalStatus> status_;
   std::optional<TrajectoryRecorder> recorder_;
   std::string goal_id_;
+  bool loop_not_ready_{false};  ///< a goal was still refused as not ready when --ready-timeout passed
   int goal_count_{0};
   std::string run_token_{[] {
     char text[24];
@@ -389,6 +410,7 @@ int main(int argc, char** argv) {
     options.compare = args.string("--compare", "");
     options.label = args.string("--label", "");
     options.timeout = args.positive("--timeout", 10.0);
+    options.ready_timeout = args.positive("--ready-timeout", options.timeout);
     options.max_error = args.number("--max-error", -1.0);
     options.control_period = args.positive("--control-period", 0.002);
     const char* env_base = std::getenv("TT_TIME_BASE");

@@ -22,6 +22,13 @@ Node::Node(NodeOptions options)
   if (options_.health_period > std::chrono::milliseconds::zero()) {
     health_writer_.emplace(participant_, std::string{tt::topics::kHealth});
     loop_.every(options_.health_period, [this] { publish_health(); });
+    // Health is volatile: a peer that joins hears the mode at once, not up to a health period later (the planner
+    // waits for tt-ik's RUNNING before it accepts a goal).
+    loop_.every(std::chrono::milliseconds{100}, [this] {
+      const int matched = health_writer_->matched_readers();
+      if (matched > health_readers_) publish_health();
+      health_readers_ = matched;
+    });
     publish_health();
   }
   logger_->info("domain {}, {} time", participant_.domain_id(), to_string(clock_.base()));

@@ -1,5 +1,6 @@
 // tt-ik: centroid setpoints in, actuator commands out (DESIGN.md §1).
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -45,7 +46,13 @@ int main(int argc, char** argv) {
     args.finish();
 
     // STARTING on tt/health until a valid rig description arrives: the planner accepts goals only from then on.
-    tt::dds::Node node{{.name = "tt-ik", .dds = ctx.dds, .time_base = base, .running_on_run = false}};
+    // Health every 0.25 s: the planner takes a tt-ik silent for 1 s as not ready (a killed one's liveliness
+    // lapses only after about 3 s).
+    tt::dds::Node node{{.name = "tt-ik",
+                        .dds = ctx.dds,
+                        .time_base = base,
+                        .health_period = std::chrono::milliseconds{250},
+                        .running_on_run = false}};
     tt::ik::IkNode ik(node, options);
     node.run();
     return 0;

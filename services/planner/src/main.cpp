@@ -27,7 +27,9 @@ A goal that arrives while another executes is rejected (cancel first).
                           is lost; a goal refused for that says "no IK service ready: ..." and may be sent
                           again (tt-mission does). no: for a loop without tt-ik
   --ik-name NAME          the IK service's Health.process_name (default tt-ik)
-  --ik-health-timeout S   no tt/health from the IK service this long counts as not ready (default 5)
+  --ik-health-timeout S   a goal is accepted only when the IK service's last tt/health is younger than this
+                          (default 2; tt-ik writes one every 0.25 s); a running goal aborts when no tt-ik is
+                          alive (stopped, liveliness lost, or silent for 3 times this)
   --time-base wall|sim    default: $TT_TIME_BASE, else wall. In sim time setpoints advance in lockstep with the
                           rig's states.
 )";

@@ -34,12 +34,18 @@ constexpr const char* kIkNotReady = "no IK service ready: ";
 std::optional<std::string> why_ik_not_ready(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
                                             const std::string& ik_process_name, std::int64_t steady_now_ns,
                                             double timeout_s) {
-  const IkPeer* latest = nullptr;
+  const IkPeer* newest_alive = nullptr;  // the instance that decides
+  const IkPeer* latest = nullptr;        // when all are gone: the one heard from last, to say how it ended
   for (const auto& [handle, peer] : peers) {
-    const double silent = static_cast<double>(steady_now_ns - peer.last_seen_steady_ns) * 1e-9;
-    if (!peer.stopped && !peer.liveliness_lost && peer.mode == tt::PROCESS_MODE_RUNNING && silent <= timeout_s)
-      return std::nullopt;
+    if (!peer.stopped && !peer.liveliness_lost &&
+        (newest_alive == nullptr || peer.first_seen_steady_ns > newest_alive->first_seen_steady_ns))
+      newest_alive = &peer;
     if (latest == nullptr || peer.last_seen_steady_ns > latest->last_seen_steady_ns) latest = &peer;
+  }
+  if (newest_alive != nullptr) {
+    const double silent = static_cast<double>(steady_now_ns - newest_alive->last_seen_steady_ns) * 1e-9;
+    if (newest_alive->mode == tt::PROCESS_MODE_RUNNING && silent <= timeout_s) return std::nullopt;
+    latest = newest_alive;
   }
   const std::string who = kIkNotReady + ik_process_name;
   if (latest == nullptr)
@@ -127,10 +133,24 @@ std::optional<std::string> PlannerNode::why_not_ready() const {
   return std::nullopt;
 }
 
+std::optional<std::string> why_ik_lost(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
+                                       const std::string& ik_process_name, std::int64_t steady_now_ns,
+                                       double timeout_s) {
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer> gone;
+  for (const auto& [handle, peer] : peers) {
+    const double silent = static_cast<double>(steady_now_ns - peer.last_seen_steady_ns) * 1e-9;
+    if (!peer.stopped && !peer.liveliness_lost && silent <= timeout_s) return std::nullopt;
+    gone.emplace(handle, peer);
+  }
+  // None is alive: say how the last one ended, in the words of the readiness check.
+  return why_ik_not_ready(gone, ik_process_name, steady_now_ns, timeout_s);
+}
+
 void PlannerNode::on_health() {
   health_.take_all([this](const tt::Health& h, const eprosima::fastdds::dds::SampleInfo& info) {
     if (h.process_name() != options_.ik_process_name) return;
     IkPeer& peer = ik_peers_[info.publication_handle];
+    if (peer.first_seen_steady_ns == 0) peer.first_seen_steady_ns = dds::steady_now_ns();
     peer.mode = h.mode();
     peer.last_error = h.last_error();
     peer.stopped = !h.alive();
@@ -168,11 +188,13 @@ void PlannerNode::check_ik() {
     if (why) node_.log().warn("{}", *why);
     else node_.log().info("IK service ready: {} is running", options_.ik_process_name);
   }
-  const bool lost = why && !ik_not_ready_;
   ik_not_ready_ = std::move(why);
-  if (lost && runner_.busy()) {
+  if (!runner_.busy()) return;
+  // A running goal tolerates a late Health (a loaded machine) longer than a new goal does, and a restart.
+  if (const std::optional<std::string> lost =
+          why_ik_lost(ik_peers_, options_.ik_process_name, steady, 3.0 * options_.ik_health_timeout)) {
     // Without IK nothing reaches the rig; stopping the setpoints now is what the rig's command timeout would force.
-    if (const auto u = runner_.abort("lost the IK service: " + ik_not_ready_->substr(std::string(kIkNotReady).size())))
+    if (const auto u = runner_.abort("lost the IK service: " + lost->substr(std::string(kIkNotReady).size())))
       publish(*u);
     awaiting_rig_ = false;
   }

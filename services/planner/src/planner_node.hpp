@@ -31,7 +31,10 @@ struct PlannerOptions {
   /// tt/health, and abort a goal when none is any more. Off only for a loop without tt-ik.
   bool require_ik{true};
   std::string ik_process_name{"tt-ik"};
-  double ik_health_timeout{5.0};  ///< no Health from the IK service this long (steady clock): not ready [s]
+  /// A goal is accepted only when the IK service's last Health is younger than this (steady clock; tt-ik writes
+  /// one every 0.25 s) [s]. A running goal is aborted when no IK instance is alive any more: its last Health said
+  /// it stops, its liveliness was lost (about 3 s after a kill), or all are silent for three times this.
+  double ik_health_timeout{2.0};
 };
 
 /// What tt/health last said of one IK service's Health writer (one per process instance).
@@ -40,12 +43,22 @@ struct IkPeer {
   std::string last_error;
   bool stopped{false};           ///< its last sample said alive = false
   bool liveliness_lost{false};   ///< DDS liveliness: the writer (its process) is gone or frozen
+  std::int64_t first_seen_steady_ns{0};
   std::int64_t last_seen_steady_ns{0};
 };
 
-/// Why no IK service in `peers` is ready, or nullopt when one is (alive, RUNNING, heard from within
-/// `timeout_s` before `steady_now_ns`). Pure, so the wording is tested without a network.
+/// Why the IK service in `peers` is not ready, or nullopt when it is. There is one IK service in a loop (the only
+/// writer of tt/ik/command): of the instances not known to be gone, the newest (first seen last: a restart)
+/// decides, and it is ready when RUNNING and heard from within `timeout_s` before `steady_now_ns`.
 [[nodiscard]] std::optional<std::string> why_ik_not_ready(
+    const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers, const std::string& ik_process_name,
+    std::int64_t steady_now_ns, double timeout_s);
+
+/// Why a running goal has lost its IK service (no instance in `peers` alive and heard from within `timeout_s`),
+/// or nullopt while one is. A live instance's mode is not judged here: one restarted mid-goal is STARTING for
+/// the moment it takes to get the rig description (sim time waits for it), and one that refuses a new
+/// description rejects each setpoint, which the rig answers with its command timeout.
+[[nodiscard]] std::optional<std::string> why_ik_lost(
     const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers, const std::string& ik_process_name,
     std::int64_t steady_now_ns, double timeout_s);
 

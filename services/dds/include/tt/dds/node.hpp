@@ -87,6 +87,7 @@ class Node {
   WaitLoop loop_;
   std::mutex health_mutex_;
   tt::Health health_{};
+  int health_readers_{0};  ///< matched Health readers at the last check: a new one gets a sample at once
 };
 
 /// What run_main hands the body: the arguments that are not DDS options, and the DDS options.
