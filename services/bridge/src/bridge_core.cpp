@@ -20,16 +20,22 @@ Vec3 to_vec(const A& a) {
   return Vec3(a[0], a[1], a[2]);
 }
 
+// The configuration checked before any member is built from it (the command follower takes the timeout).
+BridgeConfig validated(BridgeConfig config) {
+  validate(config.mechanism);
+  if (!(config.command_timeout > 0) || !std::isfinite(config.command_timeout) || !(config.heartbeat_timeout > 0) ||
+      !(config.sensor_stale_time >= 0) || !(config.force_mismatch_max >= 0) || !(config.payload_mass >= 0) ||
+      !(config.force_mismatch_moving_max >= 0) || !(config.following_error_max >= 0) ||
+      !(config.round_trip_max >= 0) || !(config.command_fresh_time > 0) || !(config.following_error_time > 0) ||
+      !(config.round_trip_time > 0) || !(config.force_mismatch_time > 0))
+    throw std::invalid_argument("bridge: timeouts must be > 0, thresholds and payload >= 0");
+  return config;
+}
+
 }  // namespace
 
-BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
-  validate(config_.mechanism);
-  if (!(config_.command_timeout > 0) || !(config_.heartbeat_timeout > 0) || !(config_.sensor_stale_time >= 0) ||
-      !(config_.force_mismatch_max >= 0) || !(config_.payload_mass >= 0) ||
-      !(config_.force_mismatch_moving_max >= 0) || !(config_.following_error_max >= 0) ||
-      !(config_.round_trip_max >= 0) || !(config_.command_fresh_time > 0) || !(config_.following_error_time > 0) ||
-      !(config_.round_trip_time > 0) || !(config_.force_mismatch_time > 0))
-    throw std::invalid_argument("bridge: timeouts must be > 0, thresholds and payload >= 0");
+BridgeCore::BridgeCore(BridgeConfig config)
+    : config_(validated(std::move(config))), follower_(config_.command_timeout) {
   const ActuatorLimits& lim = config_.mechanism.actuator;
   range_.length_min = lim.length_min;
   range_.length_max = lim.length_max;
@@ -46,41 +52,15 @@ void BridgeCore::raise(std::uint32_t bits, const std::string& cause, const std::
 
 bool BridgeCore::on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns) {
   if (!lifecycle_.enabled() || !connected_) return false;
-  const std::int64_t for_ns = steady_ns - (late_ns >= 0 && late_ns <= kLateMax ? late_ns : 0);
-  // Where the target stands now on the stream so far (its blend included), to start the new command from.
-  std::optional<Vec3> target_before;
-  if (command_ && command_since_enable_)
-    target_before = extrapolate(*command_, acceleration_, command_for_steady_ns_, steady_ns).first +
-                    blend_offset(steady_ns);
-  // The path's acceleration from the rates of this command and the one before (by their stamps), so that a
-  // stream that comes late is extrapolated along a parabola rather than a tangent: over a 50 ms gap on eq. 31
-  // (~10 m/s^2 along the stroke) the tangent is 12 mm off, the parabola ~1 mm.
-  acceleration_ = Vec3::Zero();
   if (late_ns >= 0 && late_ns <= kLateMax)
     statistics_.command_late_max = std::max(statistics_.command_late_max, seconds(late_ns));
-  if (command_) {
-    const double dt = seconds(command.header().stamp_ns() - command_->header().stamp_ns());
-    if (command.header().stamp_ns() != 0 && command_->header().stamp_ns() != 0)
-      statistics_.command_gap_max = std::max(statistics_.command_gap_max, dt);
-    if (command.header().stamp_ns() != 0 && dt > 0.0 && dt <= kAccelerationGapMax) {
-      acceleration_ = (to_vec(command.length_rate_commanded()) - to_vec(command_->length_rate_commanded())) / dt;
-      if (!acceleration_.allFinite()) acceleration_ = Vec3::Zero();
-    }
-  }
+  if (command_ && command.header().stamp_ns() != 0 && command_->header().stamp_ns() != 0)
+    statistics_.command_gap_max = std::max(statistics_.command_gap_max,
+                                           seconds(command.header().stamp_ns() - command_->header().stamp_ns()));
+  follower_.on_command(to_vec(command.length_commanded()), to_vec(command.length_rate_commanded()),
+                       command.header().stamp_ns(), steady_ns, late_ns);
   command_ = command;
   command_steady_ns_ = steady_ns;
-  command_for_steady_ns_ = for_ns;
-  // A stream that resumes after a gap, or a command off the extrapolated path, would step the target; the
-  // step is spread over kBlendTime instead (a hydraulic axis answers a step at once and the lightly damped
-  // platform rings). A consistent stream leaves a blend of microns.
-  blend_offset_ = Vec3::Zero();
-  if (target_before) {
-    const Vec3 jump = *target_before - extrapolate(command, acceleration_, for_ns, steady_ns).first;
-    if (jump.allFinite() && jump.cwiseAbs().maxCoeff() <= kBlendMax) {
-      blend_offset_ = jump;
-      blend_start_ns_ = steady_ns;
-    }
-  }
   command_since_enable_ = true;
   return true;
 }
@@ -94,8 +74,7 @@ std::string BridgeCore::on_request(tt::RigRequest request, std::int64_t steady_n
       if (refused.empty() && !was) {
         command_since_enable_ = false;
         command_.reset();
-        acceleration_ = Vec3::Zero();
-        blend_offset_ = Vec3::Zero();
+        follower_.reset();
         enable_hold_length_ = to_vec(last_state_.length_measured());
       }
       return refused;
@@ -130,23 +109,6 @@ void BridgeCore::on_write_failed(const std::string& error) {
 }
 
 std::string BridgeCore::fault_text() const { return fault_text_; }
-
-std::pair<Vec3, Vec3> BridgeCore::extrapolate(const tt::ActuatorCommand& c, const Vec3& acceleration,
-                                              std::int64_t for_ns, std::int64_t now_ns) {
-  const double age = seconds(now_ns - for_ns);
-  // Second order for the first kAccelerationHold of the extrapolation, then along the tangent it reached: a
-  // parabola held for long would run off faster than the stream could have meant.
-  const double accelerated = std::clamp(age, 0.0, kAccelerationHold);
-  const Vec3 rate = to_vec(c.length_rate_commanded()) + acceleration * accelerated;
-  const Vec3 length = to_vec(c.length_commanded()) + to_vec(c.length_rate_commanded()) * age +
-                      acceleration * (accelerated * (age - 0.5 * accelerated));
-  return {length, rate};
-}
-
-Vec3 BridgeCore::blend_offset(std::int64_t now_ns) const {
-  const double w = 1.0 - seconds(now_ns - blend_start_ns_) / kBlendTime;
-  return w > 0.0 ? Vec3(blend_offset_ * std::min(w, 1.0)) : Vec3(Vec3::Zero());
-}
 
 void BridgeCore::estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force) {
   (void)force;
@@ -317,17 +279,12 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   bool target_from_command = false;
   bool target_clamped = false;
   bool target_finite = true;
-  if (lifecycle_.enabled() && command_since_enable_ && command_) {
-    const double age = seconds(steady_ns - command_for_steady_ns_);
+  const std::optional<rig::FollowerTarget> followed = follower_.target(steady_ns);
+  if (lifecycle_.enabled() && command_since_enable_ && command_ && followed) {
     // A stream that stopped at rest (no timeout fault) holds where its extrapolation is at the command timeout:
     // its residual rate (the feed-forward's settling sway) is not ramped on for ever.
-    const std::int64_t until_ns =
-        std::min(steady_ns, command_for_steady_ns_ + static_cast<std::int64_t>(config_.command_timeout * 1e9));
-    auto [length_now, rate_now] = extrapolate(*command_, acceleration_, command_for_steady_ns_, until_ns);
-    if (until_ns < steady_ns) rate_now.setZero();
-    length_now += blend_offset(steady_ns);
-    if (seconds(steady_ns - blend_start_ns_) < kBlendTime) rate_now -= blend_offset_ / kBlendTime;
-    const rig::SafeCommand safe = rig::make_safe(config_.mechanism.actuator, length_now, rate_now);
+    const double age = follower_.age(steady_ns);
+    const rig::SafeCommand safe = rig::make_safe(config_.mechanism.actuator, followed->length, followed->rate);
     const Vec3 ff = to_vec(command_->force_feedforward());
     if (!safe.finite || !ff.allFinite()) {
       target_finite = false;

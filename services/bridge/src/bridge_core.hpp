@@ -21,6 +21,7 @@
 #include "tt/msgs/ActuatorCommand.h"
 #include "tt/msgs/RigControl.h"
 #include "tt/msgs/RigState.h"
+#include "tt/rig_safety/command_follower.hpp"
 #include "tt/rig_safety/rig_safety.hpp"
 
 namespace tt::bridge {
@@ -82,16 +83,13 @@ class BridgeCore {
   /// is for (its stamp, in the run's clock; 0 when the clocks are not comparable). The command is extrapolated
   /// from that instant; a lateness outside 0..kLateMax is taken as 0 (a stamp from the future or a far older
   /// one is a clock mismatch or no stamp, not a delay). Refused (ignored) unless ENABLED; returns false then.
+  /// The target follows the stream as tt::rig::CommandFollower defines it (the twin's, too).
   bool on_command(const tt::ActuatorCommand& command, std::int64_t steady_ns, std::int64_t late_ns = 0);
-  static constexpr std::int64_t kLateMax = 100'000'000;  ///< [ns]
-  /// Two commands further apart than this (by stamp) give no acceleration estimate [s].
-  static constexpr double kAccelerationGapMax = 0.05;
-  /// How long the extrapolation of a late stream follows the estimated acceleration [s].
-  static constexpr double kAccelerationHold = 0.05;
-  /// A new command's step off the target so far is spread over this [s] ...
-  static constexpr double kBlendTime = 0.03;
-  /// ... when it is at most this large (a larger one is no hiccup of the stream: taken as it comes) [m].
-  static constexpr double kBlendMax = 0.02;
+  static constexpr std::int64_t kLateMax = rig::CommandFollower::kLateMax;  ///< [ns]
+  static constexpr double kAccelerationGapMax = rig::CommandFollower::kAccelerationGapMax;  ///< [s]
+  static constexpr double kAccelerationHold = rig::CommandFollower::kAccelerationHold;      ///< [s]
+  static constexpr double kBlendTime = rig::CommandFollower::kBlendTime;                    ///< [s]
+  static constexpr double kBlendMax = rig::CommandFollower::kBlendMax;                      ///< [m]
   /// A lifecycle request from tt/rig/control; returns a refusal message or "".
   std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
 
@@ -134,11 +132,6 @@ class BridgeCore {
 
  private:
   void raise(std::uint32_t bits, const std::string& cause, const std::string& reason);
-  /// Length and rate of command `c` (for steady instant `for_ns`) at `now_ns`, along its parabola.
-  static std::pair<Vec3, Vec3> extrapolate(const tt::ActuatorCommand& c, const Vec3& acceleration,
-                                           std::int64_t for_ns, std::int64_t now_ns);
-  /// What is left at `now_ns` of the step a new command made, decaying linearly over kBlendTime.
-  [[nodiscard]] Vec3 blend_offset(std::int64_t now_ns) const;
   void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
   modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
 
@@ -151,10 +144,7 @@ class BridgeCore {
   // latest command
   std::optional<tt::ActuatorCommand> command_{};
   std::int64_t command_steady_ns_{0};      ///< when the latest command arrived (the timeout counts from here)
-  std::int64_t command_for_steady_ns_{0};  ///< the instant it is for, on the steady clock
-  Vec3 acceleration_{Vec3::Zero()};         ///< d(rate)/dt between the latest two commands [m/s^2]
-  Vec3 blend_offset_{Vec3::Zero()};         ///< the step the latest command made, at blend_start_ns_ [m]
-  std::int64_t blend_start_ns_{0};
+  rig::CommandFollower follower_;          ///< the target the stream of commands defines
   bool command_since_enable_{false};
   std::uint64_t last_command_seq_{0};
   bool clamped_{false};
