@@ -319,8 +319,8 @@ int run_goal(const Args& args) {
   }
   tt::Goal goal = build_goal(kind, parsed);
   const bool wait = parsed.has("--wait");
-  const double wait_ready_s = parsed.value("--wait-ready") ? parse_non_negative(*parsed.value("--wait-ready"), "--wait-ready")
-                                                           : 0.0;
+  const std::optional<std::string> wait_ready = parsed.value("--wait-ready");
+  const double wait_ready_s = wait_ready ? parse_non_negative(*wait_ready, "--wait-ready") : 0.0;
 
   const auto deadline = Clock::now() + common.timeout;
   tt::dds::Participant participant = open_participant(common.dds);

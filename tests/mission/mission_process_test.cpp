@@ -54,7 +54,8 @@ class MissionBeforeIk : public ::testing::Test {
     loop_->on_data(*states_, [this] {
       states_->take_all([this](const tt::RigState& s, const auto&) {
         ++states_seen_;
-        if (s.mode() == tt::RIG_MODE_FAULT && fault_.empty()) fault_ = s.fault_text().empty() ? "fault" : s.fault_text();
+        if (s.mode() == tt::RIG_MODE_FAULT && fault_.empty())
+          fault_ = s.fault_text().empty() ? "fault" : s.fault_text();
       });
     });
     loop_->on_data(*statuses_, [this] {

@@ -81,7 +81,8 @@ class PlannerIkGate : public ::testing::Test {
     statuses_.emplace(*participant_, std::string(tt::topics::kGoalStatus));
     loop_.emplace();
     loop_->on_data(*statuses_, [this] {
-      statuses_->take_all([this](const tt::GoalStatus& s, const auto&) { statuses_by_goal_[s.goal_id()].push_back(s); });
+      statuses_->take_all(
+          [this](const tt::GoalStatus& s, const auto&) { statuses_by_goal_[s.goal_id()].push_back(s); });
     });
     // The rig: enabled, at rest at home, a state every 20 ms (well inside the planner's 0.5 s rig timeout).
     loop_->every(20ms, [this] {

@@ -179,7 +179,8 @@ void PlannerNode::check_ik() {
     return (entry.second.stopped || entry.second.liveliness_lost) &&
            steady - entry.second.last_seen_steady_ns > seconds_to_ns(60.0);
   });
-  std::optional<std::string> why = why_ik_not_ready(ik_peers_, options_.ik_process_name, steady, options_.ik_health_timeout);
+  std::optional<std::string> why =
+      why_ik_not_ready(ik_peers_, options_.ik_process_name, steady, options_.ik_health_timeout);
   // Logged when it changes; the seconds of "silent for" change every call, so that wording counts as one.
   const auto kind = [](const std::optional<std::string>& w) {
     return w ? w->substr(0, w->find(" has been silent")) : std::string();

@@ -1,5 +1,5 @@
 #pragma once
-// tt-planner's DDS adapter: Goal and RigState in, the goal runner of the planning core, GoalStatus and
+// tt-planner's DDS adapter: Goal, RigState and tt-ik's Health in, the goal runner of the planning core, GoalStatus and
 // Setpoint out. Nothing here plans: tt::planning does.
 
 #include <cstdint>
