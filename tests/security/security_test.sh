@@ -179,11 +179,12 @@ deployment() {
 }
 run_loop() {  # run_loop DEPLOYMENT LOG: tt-launch to the end of the mission; its exit status
   timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1 && return 0
-  # Known, intermittent (about 1 run in 5 to 7 here), open finding of deploy/security/README.md: with the secure
-  # profile an endpoint pair sometimes never gets its keys at start-up (tt-ik never receives the RigDescription,
-  # the planner no RigState: "the rig has been silent"), or the sim-time lockstep stalls on one sample
-  # ("the loop stalled"). One more run, said loudly; any other failure, or a second one, fails the test.
-  local known='the loop stalled|the rig has been silent|no RigDescription received yet|no IK service ready'
+  # The residual of deploy/security/README.md ("Start-up key exchange and stalls"): a sim-time lockstep that
+  # stalls on one sample ("the loop stalled"; not seen in 140 sim-time campaign runs, seen before under load). One
+  # more run, said loudly; any other failure, or a second one, fails the test. Not the start-up key-exchange
+  # fault any more (tt-ik without RigDescription, the planner without RigState or tt-ik's Health): tt::dds
+  # recreates a starved secure reader, so that one must not come back, and it fails the test if it does.
+  local known='the loop stalled'
   grep -Eq "$known" "$2" || return 1
   log "RETRY: $(grep -Eo "($known).*" "$2" | head -1); running it once more"
   mv "$2" "$2.stalled"
