@@ -376,9 +376,10 @@ case_heal() {
   [ "$(jq .matched_while_silent <<<"$out")" -eq 1 ] || fail "secure: the silent writer was not matched: $out"
   jq -e '.recreations_while_silent >= 1 and .recreations_while_silent <= 2' <<<"$out" >/dev/null ||
     fail "secure: a matched reader that got nothing for 6 s was not recreated once or twice: $out"
-  # Not before the 2 s wait (measured from a point just after the reader was made).
-  jq -e '.first_recreation_s >= 1.9 and .first_recreation_s < 3.5' <<<"$out" >/dev/null ||
-    fail "secure: first recreation not about 2 s after creation: $out"
+  # Not before the 2 s wait (measured from a point just after the reader was made), and not much later than
+  # 2 s after the writer was discovered (authentication takes 0.1-2 s, more under load).
+  jq -e '.first_recreation_s >= 1.9 and .first_recreation_s < 5.5' <<<"$out" >/dev/null ||
+    fail "secure: first recreation not 2 s after creation and discovery: $out"
   grep -q "warning.*reader of 'tt/rig/state' starved.*recreating" "$work/heal-secure.log" ||
     fail "secure: the recreation was not logged at warning level"
   # The replacement is attached to the loop and receives (100 Hz for 2 s), and a reader that gets its data is
