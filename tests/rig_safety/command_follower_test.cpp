@@ -159,3 +159,29 @@ TEST(CommandFollower, ANonPositiveOrNonFiniteTimeoutIsAConfigurationError) {
   for (const double t : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
     EXPECT_THROW((void)CommandFollower{t}, std::invalid_argument) << t;
 }
+
+TEST(CommandFollower, AStreamAtRestIsExtrapolatedAlongItsTangentOnly) {
+  // The settling sway after a goal: rates below the moving rate, accelerating at 0.5 m/s^2. The stream ended:
+  // 0.1 s on, the target is the tangent's l + r t (0.2 mm), not the parabola's 2.7 mm.
+  CommandFollower f(kTimeout);
+  const double r1 = 0.002;
+  ASSERT_LT(r1, tt::rig::kMovingRate);
+  f.on_command(all(0.5), all(0.001), 1 * kMs, 1 * kMs, 0);
+  f.on_command(all(0.5), all(r1), 3 * kMs, 3 * kMs, 0);
+  EXPECT_EQ(f.acceleration(), Vec3::Zero());
+  EXPECT_NEAR(length_at(f, 103 * kMs), 0.5 + r1 * 0.1, 1e-12);
+  EXPECT_NEAR(rate_at(f, 103 * kMs), r1, 1e-15);
+  // One actuator still moving: the stream moves, and its acceleration is followed.
+  f.on_command(all(0.5), Vec3(0.002, 0.003, 1.01 * tt::rig::kMovingRate), 5 * kMs, 5 * kMs, 0);
+  EXPECT_GT(f.acceleration().z(), 1.0);
+}
+
+TEST(CommandFollower, AStepOfMicronsIsTakenAtOnceNotBlended) {
+  // A consistent stream's own extrapolation error: blended, steps like it would add up to a lag.
+  CommandFollower f(kTimeout);
+  f.on_command(all(0.5), all(0.0), 1 * kMs, 1 * kMs, 0);
+  const double step = 0.5 * CommandFollower::kBlendMin;
+  f.on_command(all(0.5 + step), all(0.0), 2 * kMs, 10 * kMs, 0);
+  EXPECT_NEAR(length_at(f, 10 * kMs), 0.5 + step, 1e-15);
+  EXPECT_EQ(f.target(10 * kMs)->rate, Vec3::Zero());
+}

@@ -19,6 +19,7 @@
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/TwinTruthPubSubTypes.h"
 #include "tt/msgs/topics.hpp"
+#include "tt/rig_safety/command_follower.hpp"
 #include "tt/rig_safety/rig_safety.hpp"
 
 namespace tt::twin_app {
@@ -202,7 +203,10 @@ class TwinNode {
         case tt::RIG_REQUEST_ESTOP: r = rig::Request::estop; break;
         case tt::RIG_REQUEST_RESET: r = rig::Request::reset; break;
       }
+      const bool was_enabled = lifecycle_.enabled();
       const std::string refused = lifecycle_.request(r);
+      // A new activation follows a new stream: nothing of the one before it is extrapolated or blended.
+      if (lifecycle_.enabled() && !was_enabled) follower_.reset();
       if (!refused.empty()) node_.log().warn("{} (from {}: {})", refused, c.header().writer_id(), c.reason());
       else node_.log().info("rig control {} from {} ({}): now {}", static_cast<int>(c.request()), c.header().writer_id(),
                             c.reason(), static_cast<int>(to_msg(lifecycle_.mode())));
@@ -228,13 +232,18 @@ class TwinNode {
         return;
       }
       if (sim && ahead > 0) advance_to(static_cast<double>(stamp) * 1e-9);
-      if (lifecycle_.enabled()) apply(c, stamp);
+      if (lifecycle_.enabled()) {
+        if (sim) apply(c, stamp);
+        else follow(c);
+      }
       else if (++refused_count_ % 500 == 1)
         node_.log().warn("command {} refused: the rig is not enabled ({} refused so far)", c.header().seq(), refused_count_);
       if (sim) publish_state();
     });
   }
 
+  // Sim time: the command is the rig's input from its stamp on (the lockstep replays exactly what an offline
+  // run of the same commands computes).
   void apply(const tt::ActuatorCommand& c, std::int64_t stamp_ns) {
     const rig::SafeCommand safe = rig::make_safe(options_.model.mechanism.actuator, convert::to_eigen(c.length_commanded()),
                                                  convert::to_eigen(c.length_rate_commanded()));
@@ -253,6 +262,49 @@ class TwinNode {
     simulator_.set_command(now.length, now.rate);
     last_rate_ = now.rate;
     last_command_seq_ = c.header().seq();
+  }
+
+  // Wall time: the command joins the stream the follower interprets as the rig's bridge does (the two swap by
+  // configuration); each wall tick steers the simulator along the follower's target (steer_to).
+  void follow(const tt::ActuatorCommand& c) {
+    const Vec3 length = convert::to_eigen(c.length_commanded());
+    const Vec3 rate = convert::to_eigen(c.length_rate_commanded());
+    const rig::SafeCommand safe = rig::make_safe(limits(), length, rate);
+    if (!safe.finite) {
+      fault(rig::fault::internal, "non-finite command (seq " + std::to_string(c.header().seq()) + ")");
+      return;
+    }
+    clamped_ = safe.clamped;
+    if (safe.clamped && ++clamp_count_ % 100 == 1)
+      node_.log().warn("command {} outside the stroke or speed limits: clamped ({} so far)", c.header().seq(), clamp_count_);
+    // The stamp is on this host's wall clock (or one synchronised with it): how late the command came, taken as
+    // tt-bridge takes it.
+    const std::int64_t late_ns = node_.clock().now_ns() - c.header().stamp_ns();
+    follower_.on_command(length, rate, c.header().stamp_ns(), dds::steady_now_ns(), late_ns);
+    last_rate_ = safe.rate;
+    last_command_seq_ = c.header().seq();
+  }
+
+  // Wall time, ENABLED: the simulator's command from its present to t is the chord to the follower's target at
+  // t (within the stroke and the speed limit). The command stays continuous, and at every tick it is where the
+  // bridge would have put the controller's target; a tick of 1-2 ms re-samples the parabola to microns.
+  void steer_to(double t) {
+    const auto t_ns = steady_start_ns_ + static_cast<std::int64_t>(std::llround(t * 1e9));
+    const std::optional<rig::FollowerTarget> target = follower_.target(t_ns);
+    if (!target) return;  // no command since the enable: the hold stays
+    const rig::SafeCommand end = rig::make_safe(limits(), target->length, target->rate);
+    if (!end.finite) {
+      fault(rig::fault::internal, "non-finite command target");
+      return;
+    }
+    const double span = t - simulator_.state().t;
+    if (span < 1e-6) {
+      simulator_.set_command(end.length, end.rate);
+      return;
+    }
+    const Vec3 from = simulator_.command().length;
+    const rig::SafeCommand chord = rig::make_safe(limits(), from, (end.length - from) / span);
+    simulator_.set_command(chord.length, chord.rate);
   }
 
   // Integrates to t with the command held so far. The ramp of a moving command would leave the stroke if
@@ -307,6 +359,7 @@ class TwinNode {
 
   void on_wall_tick() {
     const double t = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9;
+    if (lifecycle_.enabled()) steer_to(t);
     advance_to(t);
     const double behind = static_cast<double>(dds::steady_now_ns() - steady_start_ns_) * 1e-9 - t;
     if (behind > 1.0 / options_.rate) {
@@ -333,8 +386,10 @@ class TwinNode {
       std::snprintf(reason, sizeof reason, "no command for %.3f s while moving (timeout %.3f s)", since, options_.command_timeout);
       fault(rig::fault::command_timeout, reason);
       publish_state();
-    } else if (since > options_.command_timeout && !last_rate_.isZero()) {
-      hold();  // a stream that ended at rest: its residual rate (the settling sway) is not ramped on for ever
+    } else if (sim_time() && since > options_.command_timeout && !last_rate_.isZero()) {
+      // A stream that ended at rest: its residual rate (the settling sway) is not ramped on for ever. (In wall
+      // time the follower's target holds at the timeout.)
+      hold();
     }
   }
 
@@ -420,6 +475,7 @@ class TwinNode {
   dds::Reader<tt::RigControlPubSubType> control_;
   dynamics::Simulator simulator_;
   rig::RigLifecycle lifecycle_;
+  rig::CommandFollower follower_{options_.command_timeout};  ///< wall time: the target the commands define
   std::mt19937_64 noise_;
   Vec3 last_rate_{Vec3::Zero()};
   std::uint64_t last_command_seq_{0};

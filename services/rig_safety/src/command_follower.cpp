@@ -33,8 +33,12 @@ void CommandFollower::on_command(const Vec3& length, const Vec3& rate, std::int6
   // The path's acceleration from the rates of this command and the one before (by their stamps), so that a
   // stream that comes late is extrapolated along a parabola rather than a tangent: over a 50 ms gap on eq. 31
   // (~10 m/s^2 along the stroke) the tangent is 12 mm off, the parabola ~1 mm.
+  // A command at rest (every |rate| below kMovingRate: the end of a goal, the feed-forward following the
+  // platform's settling sway) is extrapolated along its tangent only: the sway's acceleration would carry a
+  // stream that ended at rest off along a parabola (0.4 mm within the 0.1 s to the next goal after eq. 31,
+  // measured: the blend back rang the platform by +-0.3 mm through eq. 32).
   acceleration_.setZero();
-  if (has_command_) {
+  if (has_command_ && rate.cwiseAbs().maxCoeff() > kMovingRate) {
     const double dt = seconds(stamp_ns - stamp_ns_);
     if (stamp_ns != 0 && dt > 0.0 && dt <= kAccelerationGapMax) {
       acceleration_ = (rate - rate_) / dt;
@@ -48,11 +52,14 @@ void CommandFollower::on_command(const Vec3& length, const Vec3& rate, std::int6
   for_steady_ns_ = for_ns;
   // A stream that resumes after a gap, or a command off the extrapolated path, would step the target; the step
   // is spread over kBlendTime instead (a hydraulic axis answers a step at once and the lightly damped platform
-  // rings). A consistent stream leaves a blend of microns.
+  // rings). A step below kBlendMin is the stream's own extrapolation error and is taken at once: blended, each
+  // would linger for kBlendTime, and on a consistent stream they add up to a lag (measured in wall-clock eq. 31:
+  // max error 10 um instead of 4 um; 0.6 mm if the extrapolation were the tangent alone).
   blend_offset_.setZero();
   if (before) {
     const Vec3 jump = before->length - extrapolate(length_, rate_, acceleration_, for_ns, steady_ns).length;
-    if (jump.allFinite() && jump.cwiseAbs().maxCoeff() <= kBlendMax) {
+    const double step = jump.cwiseAbs().maxCoeff();
+    if (jump.allFinite() && step >= kBlendMin && step <= kBlendMax) {
       blend_offset_ = jump;
       blend_start_ns_ = steady_ns;
     }

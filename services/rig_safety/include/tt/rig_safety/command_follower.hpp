@@ -8,15 +8,17 @@
 // arrival minus how late it came), not from its arrival: a command a loaded host delivers late would otherwise
 // put the target behind the path by a delay that jitters from one command to the next (1.5 mm per ms at
 // eq. 31's speed). The extrapolation follows a parabola (the acceleration from the latest two commands' rates)
-// for kAccelerationHold, then its tangent; a new command whose extrapolation would step the target is blended
-// in over kBlendTime; after the command timeout the target holds where the extrapolation then is (a stream that
-// ended at rest is not ramped on for ever at its residual rate; a stream that stopped while moving is the
-// caller's fault to raise).
+// for kAccelerationHold, then its tangent (a command at rest, every |rate| below kMovingRate: its tangent
+// only). A new command whose extrapolation would step the target by more than microns is blended in over
+// kBlendTime. After the command timeout the target holds where the extrapolation then is (a stream that ended
+// at rest is not ramped on for ever at its residual rate; a stream that stopped while moving is the caller's
+// fault to raise).
 
 #include <cstdint>
 #include <optional>
 
 #include "tt/core/mechanism.hpp"
+#include "tt/rig_safety/rig_safety.hpp"
 
 namespace tt::rig {
 
@@ -37,8 +39,10 @@ class CommandFollower {
   static constexpr double kAccelerationHold = 0.05;
   /// A new command's step off the target so far is spread over this [s] ...
   static constexpr double kBlendTime = 0.03;
-  /// ... when it is at most this large (a larger one is no hiccup of the stream: taken as it comes) [m].
+  /// ... when it is at most this large (a larger one is no hiccup of the stream: taken as it comes) [m] ...
   static constexpr double kBlendMax = 0.02;
+  /// ... and at least this large (a smaller one is the stream's own extrapolation error: taken at once) [m].
+  static constexpr double kBlendMin = 20e-6;
 
   /// `command_timeout` [s]: the target holds this long after the instant the latest command is for.
   /// Throws std::invalid_argument unless it is finite and > 0.
@@ -58,7 +62,8 @@ class CommandFollower {
   [[nodiscard]] std::optional<FollowerTarget> target(std::int64_t now_ns) const;
   /// Time from the instant the latest command is for to `now_ns` [s] (0 before any command).
   [[nodiscard]] double age(std::int64_t now_ns) const;
-  /// d(rate)/dt estimated from the latest two commands [m/s^2] (zero when there is no estimate).
+  /// d(rate)/dt estimated from the latest two commands [m/s^2] (zero when there is no estimate, or the latest
+  /// command is at rest).
   [[nodiscard]] const Vec3& acceleration() const { return acceleration_; }
   [[nodiscard]] double command_timeout() const { return command_timeout_; }
 
