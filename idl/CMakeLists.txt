@@ -20,7 +20,7 @@ set(TT_IDL_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE INTERNAL "Folder of the tt ID
 add_library(tt_msgs)
 add_library(tt::msgs ALIAS tt_msgs)
 tt_generate_idl(tt_msgs IDL_FILES ${TT_IDL_FILES} OUTPUT_SUBDIR tt/msgs INCLUDE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}")
-target_sources(tt_msgs PRIVATE include/tt/msgs/topics.hpp)
+target_sources(tt_msgs PRIVATE include/tt/msgs/topics.hpp include/tt/msgs/goal_refusal.hpp)
 target_include_directories(tt_msgs PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(tt_msgs PUBLIC fastcdr fastrtps)
 target_compile_features(tt_msgs PUBLIC cxx_std_20)

@@ -21,6 +21,7 @@
 #include "tt/msgjson/msgjson.hpp"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
 
 namespace tt::ttctl {
@@ -137,12 +138,9 @@ struct FollowResult {
   std::optional<tt::GoalStatus> last{};
 };
 
-// A refusal that says the loop is still coming up (the planner's wording): --wait-ready sends the goal again.
+// A refusal that says the loop is still coming up: --wait-ready sends the goal again.
 bool refused_as_not_ready(const tt::GoalStatus& status) {
-  const std::string& why = status.reason();
-  return status.state() == tt::GOAL_STATE_REJECTED &&
-         (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0 ||
-          why.rfind("no IK service ready", 0) == 0);
+  return status.state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(status.reason());
 }
 
 // Prints every status of `goal_id` as a JSON line: until the first one (bounded by first_deadline), then, when

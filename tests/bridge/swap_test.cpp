@@ -91,22 +91,16 @@ class Stack {
     children_.at(i) = make(d_.at("rig").at("processes").at(i), suffix);
   }
 
-  /// Sends the eq. 31 goal with ttctl (--wait); asks again while the planner has not heard from the rig yet,
-  /// as tt-mission does. Returns the ttctl process once the goal executes or ended.
+  /// Sends the eq. 31 goal with ttctl (--wait); ttctl sends it again while the planner refuses it because the
+  /// loop is not up yet (no rig state, no IK service ready), as tt-mission does. Returns the ttctl process
+  /// once the goal executes or ended.
   std::unique_ptr<tt::test::ChildProcess> send_eq31(const std::string& tag) {
-    std::unique_ptr<tt::test::ChildProcess> goal;
-    for (int attempt = 0; attempt < 20; ++attempt) {
-      goal = std::make_unique<tt::test::ChildProcess>(
-          std::vector<std::string>{TTCTL_PATH, "goal", "circle", "--wait", "--timeout", "10", "--domain",
-                                   std::to_string(domain_), "--profile-file", TT_LOCAL_PROFILE},
-          std::map<std::string, std::string>{}, tt::test::log_path(name() + "-ttctl-" + tag));
-      while (goal->running() && goal->output().find("received yet") == std::string::npos &&
-             goal->output().find("\"executing\"") == std::string::npos)
-        std::this_thread::sleep_for(10ms);
-      if (goal->output().find("received yet") == std::string::npos) return goal;
-      (void)goal->wait(5s);
-      std::this_thread::sleep_for(300ms);
-    }
+    auto goal = std::make_unique<tt::test::ChildProcess>(
+        std::vector<std::string>{TTCTL_PATH, "goal", "circle", "--wait", "--wait-ready", "20", "--timeout", "10",
+                                 "--domain", std::to_string(domain_), "--profile-file", TT_LOCAL_PROFILE},
+        std::map<std::string, std::string>{}, tt::test::log_path(name() + "-ttctl-" + tag));
+    while (goal->running() && goal->output().find("\"executing\"") == std::string::npos)
+      std::this_thread::sleep_for(10ms);
     return goal;
   }
 

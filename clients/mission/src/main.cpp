@@ -23,6 +23,7 @@
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/SetpointPubSubTypes.h"
 #include "tt/msgs/TwinTruthPubSubTypes.h"
+#include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
 
 namespace {
@@ -292,9 +293,7 @@ class Mission {
       // raced (two writers, no order between them) and the planner has not seen the enabled state yet; "no IK
       // service ready": tt-ik is not up, or still waits for the rig description.
       const std::string& why = status_->reason();
-      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED &&
-                             (why.rfind("no rig", 0) == 0 || why.rfind("the rig is disabled", 0) == 0 ||
-                              why.rfind("no IK service ready", 0) == 0);
+      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(why);
       if (!not_ready) break;
       if (why != last_not_ready) node_.log().info("goal '{}' refused for now, sending it again: {}", goal_id_, why);
       last_not_ready = why;

@@ -9,6 +9,7 @@
 #include "tt/convert/goal.hpp"
 #include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
+#include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
 
 namespace tt::planner {
@@ -27,7 +28,7 @@ const char* mode_name(tt::RigMode mode) {
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 // Clients (tt-mission, ttctl goal --wait-ready) retry a goal refused with this prefix: the loop is coming up.
-constexpr const char* kIkNotReady = "no IK service ready: ";
+const std::string kIkNotReady{tt::msgs::kRefusedNoIk};
 
 }  // namespace
 
@@ -49,7 +50,7 @@ std::optional<std::string> why_ik_not_ready(const std::map<eprosima::fastdds::dd
   }
   const std::string who = kIkNotReady + ik_process_name;
   if (latest == nullptr)
-    return std::string(kIkNotReady) + "no tt/health received yet from " + ik_process_name +
+    return kIkNotReady + "no tt/health received yet from " + ik_process_name +
            " (is it running on this domain?)";
   const IkPeer& p = *latest;
   const std::string detail = p.last_error.empty() ? "" : " (" + p.last_error + ")";
@@ -119,10 +120,13 @@ void PlannerNode::on_descriptions() {
 }
 
 std::optional<std::string> PlannerNode::why_not_ready() const {
-  if (!mechanism_) return "no rig description received yet (is the rig running?)";
-  if (!last_state_) return "no rig state received yet (is the rig running?)";
+  const std::string no_rig{tt::msgs::kRefusedNoRig};
+  if (!mechanism_) return no_rig + "description received yet (is the rig running?)";
+  if (!last_state_) return no_rig + "state received yet (is the rig running?)";
   const double silent = static_cast<double>(dds::steady_now_ns() - last_state_steady_ns_) * 1e-9;
   if (silent > options_.rig_timeout) return "the rig has been silent for " + std::to_string(silent) + " s";
+  if (last_state_->mode() == tt::RIG_MODE_DISABLED)
+    return std::string(tt::msgs::kRefusedRigDisabled) + "; enable it first (ttctl rig enable)";
   if (last_state_->mode() != tt::RIG_MODE_ENABLED)
     return std::string("the rig is ") + mode_name(last_state_->mode()) +
            (last_state_->fault_text().empty() ? "" : " (" + last_state_->fault_text() + ")") +
@@ -195,7 +199,7 @@ void PlannerNode::check_ik() {
   if (const std::optional<std::string> lost =
           why_ik_lost(ik_peers_, options_.ik_process_name, steady, 3.0 * options_.ik_health_timeout)) {
     // Without IK nothing reaches the rig; stopping the setpoints now is what the rig's command timeout would force.
-    if (const auto u = runner_.abort("lost the IK service: " + lost->substr(std::string(kIkNotReady).size())))
+    if (const auto u = runner_.abort("lost the IK service: " + lost->substr(kIkNotReady.size())))
       publish(*u);
     awaiting_rig_ = false;
   }
