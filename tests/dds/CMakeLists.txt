@@ -18,7 +18,7 @@ target_compile_definitions(tt_dds_profile_test PRIVATE "TT_LOCAL_PROFILE=\"${TT_
 tt_warnings(tt_dds_profile_test)
 
 add_executable(tt_dds_process_test process_test.cpp)
-target_link_libraries(tt_dds_process_test PRIVATE tt::dds GTest::gtest_main)
+target_link_libraries(tt_dds_process_test PRIVATE tt::dds tt::test_support GTest::gtest_main)
 target_compile_definitions(tt_dds_process_test PRIVATE
   "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
   "TT_DDS_TEST_PEER=\"$<TARGET_FILE:tt_dds_test_peer>\"")

@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "exit_status.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/dds/wait_loop.hpp"
@@ -126,14 +127,7 @@ std::vector<std::string> peer(const std::string& role, int domain, std::vector<s
   return args;
 }
 
-::testing::AssertionResult exited_with(std::optional<int> status, int code) {
-  if (!status) return ::testing::AssertionFailure() << "still running at the deadline";
-  if (WIFSIGNALED(*status)) return ::testing::AssertionFailure() << "killed by signal " << WTERMSIG(*status);
-  if (!WIFEXITED(*status) || WEXITSTATUS(*status) != code) {
-    return ::testing::AssertionFailure() << "exit status " << WEXITSTATUS(*status) << ", expected " << code;
-  }
-  return ::testing::AssertionSuccess();
-}
+using tt::test::exited_with;
 
 // The only topic count the receiver reports on success: every topic of DESIGN.md §2.
 constexpr int kTopicCount = 10;

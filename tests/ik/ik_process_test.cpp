@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
+#include "exit_status.hpp"
 #include "tt/convert/goal.hpp"
 #include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
@@ -44,13 +45,7 @@ tt::RigDescription servo_paper_rig() {
   return tt::convert::describe_rig(tt::dynamics::Model{}, tt::convert::Backend::twin, "test", 0.25);
 }
 
-::testing::AssertionResult exited_with(std::optional<int> status, int code) {
-  if (!status) return ::testing::AssertionFailure() << "still running at the deadline";
-  if (WIFSIGNALED(*status)) return ::testing::AssertionFailure() << "killed by signal " << WTERMSIG(*status);
-  if (!WIFEXITED(*status) || WEXITSTATUS(*status) != code)
-    return ::testing::AssertionFailure() << "exit status " << WEXITSTATUS(*status) << ", expected " << code;
-  return ::testing::AssertionSuccess();
-}
+using tt::test::exited_with;
 
 // tt-ik in `domain`, and this process's ends of its topics.
 class IkUnderTest {

@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
+#include "exit_status.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/dds/wait_loop.hpp"
@@ -29,13 +30,7 @@ namespace {
 using namespace std::chrono_literals;
 using tt::test::ChildProcess;
 
-::testing::AssertionResult exited_with(std::optional<int> status, int code) {
-  if (!status) return ::testing::AssertionFailure() << "still running at the deadline";
-  if (WIFSIGNALED(*status)) return ::testing::AssertionFailure() << "killed by signal " << WTERMSIG(*status);
-  if (!WIFEXITED(*status) || WEXITSTATUS(*status) != code)
-    return ::testing::AssertionFailure() << "exit status " << WEXITSTATUS(*status) << ", expected " << code;
-  return ::testing::AssertionSuccess();
-}
+using tt::test::exited_with;
 
 class MissionBeforeIk : public ::testing::Test {
  protected:

@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
+#include "exit_status.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/kinematics.hpp"
 #include "tt/core/mechanism_file.hpp"
@@ -47,13 +48,7 @@ const Vec3 kStart{0.0, 0.0, 0.5};  // tt-twin's default start
 
 std::int64_t to_ns(double t) { return std::llround(t * 1e9); }
 
-::testing::AssertionResult exited_with(std::optional<int> status, int code) {
-  if (!status) return ::testing::AssertionFailure() << "still running at the deadline";
-  if (WIFSIGNALED(*status)) return ::testing::AssertionFailure() << "killed by signal " << WTERMSIG(*status);
-  if (!WIFEXITED(*status) || WEXITSTATUS(*status) != code)
-    return ::testing::AssertionFailure() << "exit status " << WEXITSTATUS(*status) << ", expected " << code;
-  return ::testing::AssertionSuccess();
-}
+using tt::test::exited_with;
 
 // The twin's model with its default options (servo actuators, paper rig, no gravity), as the oracle builds it.
 tt::dynamics::Model default_model() { return tt::dynamics::Model{}; }
