@@ -275,12 +275,13 @@ TEST_F(PlannerIkGate, RealTtIkRefusedThenReadyThenKilledMidGoal) {
   start(172);
   describe(description_tt_ik_refuses());
   ik_ = spawn("ik", {TT_IK});
-  // Until tt-ik's Health reaches the planner it is "not seen"; then "starting", with tt-ik's own reason.
+  // Until tt-ik's Health reaches the planner it is "not seen"; then "starting", first "waiting for the rig
+  // description" (its Health can come before the description reaches it), then with why it refused that one.
   std::optional<tt::GoalStatus> s;
   for (int attempt = 0; attempt < 100; ++attempt) {
     s = answer(hold("refused-description", 1.0));
     ASSERT_TRUE(s) << planner_->output();
-    if (s->reason().find("tt-ik is starting") != std::string::npos) break;
+    if (s->reason().find("the rig description was refused") != std::string::npos) break;
     loop_->run_until([] { return false; }, 100ms);
   }
   EXPECT_EQ(s->state(), tt::GOAL_STATE_REJECTED);
