@@ -22,5 +22,14 @@ add_test(NAME e2e.paper_trajectories_track_within_0.1mm
 set_tests_properties(e2e.paper_trajectories_track_within_0.1mm PROPERTIES
   LABELS dds TIMEOUT 300 FIXTURES_REQUIRED tt_e2e_shm)
 
+# The same loop with the truth stream cut: the goal succeeds, nothing is scored, and tt-mission must fail for it
+# (exit 6) rather than pass --max-error on an empty set.
+add_test(NAME e2e.truth_stream_cut_fails_the_mission
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh 6 "eq31: scored 0 truth samples, expected at least 450"
+                 $<TARGET_FILE:tt-launch> ${CMAKE_CURRENT_SOURCE_DIR}/truth_cut.json
+         WORKING_DIRECTORY "${TT_E2E_OUTPUT_DIR}")
+set_tests_properties(e2e.truth_stream_cut_fails_the_mission PROPERTIES
+  LABELS dds TIMEOUT 120 FIXTURES_REQUIRED tt_e2e_shm)
+
 add_test(NAME e2e.shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 90 91 92 93 94 95)
 set_tests_properties(e2e.shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_e2e_shm)

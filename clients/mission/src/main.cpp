@@ -4,6 +4,7 @@
 // Writes summary.json and prints its path last.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -48,8 +49,13 @@ Runs goals through tt-planner on a live rig and scores them (the README's main j
                           past it tt-mission stops with exit 5 (default: --timeout)
   --max-error M           fail (exit 4) when a trajectory's max error exceeds M
   --control-period S      the loop period that counts a late state as a deadline miss (default 0.002)
-exit status: 0 every goal succeeded; 1 a goal did not succeed; 3 no rig or planner answered, or the rig did not
-enable; 4 a max error over --max-error; 5 the loop was not ready within --ready-timeout
+  --truth-period S        the rig's truth period: a trajectory expects (periods - 1) * period / S scored samples
+                          (default: --control-period)
+  --sample-margin F       the fraction of those it may miss (truth is best effort; default 0.1)
+  --truth-topic T         where the twin's truth is read (default tt/twin/truth)
+exit status: 0 every goal succeeded; 1 a goal did not succeed or bad options; 3 no rig or planner answered, or
+the rig did not enable; 4 a max error over --max-error; 5 the loop was not ready within --ready-timeout; 6 a
+trajectory scored fewer samples than expected (the truth stream was cut or thin)
 )";
 
 struct Options {
@@ -63,6 +69,15 @@ struct Options {
   double ready_timeout{10.0};
   double max_error{-1.0};
   double control_period{0.002};
+  double truth_period{0.002};
+  double sample_margin{0.1};
+  std::string truth_topic{tt::topics::kTwinTruth};
+
+  /// Scored samples a trajectory must have: errors are scored after the first period, one per truth period.
+  [[nodiscard]] std::size_t samples_required() const {
+    const double expected = std::floor(static_cast<double>(periods - 1) * period / truth_period + 1e-9);
+    return static_cast<std::size_t>(std::ceil(expected * (1.0 - sample_margin) - 1e-9));
+  }
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -97,7 +112,7 @@ class Mission {
         options_(std::move(options)),
         descriptions_(node.participant(), std::string(tt::topics::kRigDescription)),
         states_(node.participant(), std::string(tt::topics::kRigState)),
-        truth_(node.participant(), std::string(tt::topics::kTwinTruth)),
+        truth_(node.participant(), options_.truth_topic, std::string(tt::topics::kTwinTruth)),
         setpoints_(node.participant(), std::string(tt::topics::kSetpoint)),
         commands_(node.participant(), std::string(tt::topics::kActuatorCommand)),
         ik_status_(node.participant(), std::string(tt::topics::kIkStatus)),
@@ -195,6 +210,17 @@ class Mission {
     std::fflush(stdout);
 
     if (!all_succeeded) return 1;
+    // A check on no samples passes whatever happened (TwinTruth is best effort): too few is a failure of its own.
+    const std::size_t required = options_.samples_required();
+    for (const auto& t : trajectories)
+      if (t["samples"].get<std::size_t>() < required) {
+        node_.log().error("{}: scored {} truth samples, expected at least {} ({} periods of {} s scored after the "
+                          "first, one per {} s, less {:.0f}%; {} truth samples on '{}' in all)",
+                          t["name"].get<std::string>(), t["samples"].get<std::size_t>(), required,
+                          options_.periods - 1, options_.period, options_.truth_period, options_.sample_margin * 100,
+                          truth_samples_, options_.truth_topic);
+        return 6;
+      }
     if (options_.max_error > 0)
       for (const auto& t : trajectories)
         if (!(t["max_error_m"].get<double>() <= options_.max_error)) {
@@ -412,6 +438,14 @@ int main(int argc, char** argv) {
     options.ready_timeout = args.positive("--ready-timeout", options.timeout);
     options.max_error = args.number("--max-error", -1.0);
     options.control_period = args.positive("--control-period", 0.002);
+    options.truth_period = args.positive("--truth-period", options.control_period);
+    options.sample_margin = args.number("--sample-margin", options.sample_margin);
+    if (!(options.sample_margin >= 0.0 && options.sample_margin < 1.0))
+      throw std::invalid_argument("--sample-margin: must be in [0, 1)");
+    options.truth_topic = args.string("--truth-topic", options.truth_topic);
+    if (options.max_error > 0 && options.samples_required() == 0)
+      throw std::invalid_argument("--max-error: nothing would be scored (errors are scored after the first period: "
+                                  "--periods 2 or more)");
     const char* env_base = std::getenv("TT_TIME_BASE");
     const auto base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
     args.finish();
