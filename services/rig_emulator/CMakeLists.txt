@@ -9,6 +9,6 @@ target_include_directories(tt_rig_emulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(tt_rig_emulator_core PUBLIC tt::dynamics tt::modbus_map PRIVATE PkgConfig::LIBMODBUS spdlog::spdlog)
 tt_warnings(tt_rig_emulator_core)
 
-add_executable(tt-rig-emulator src/main.cpp)
-target_link_libraries(tt-rig-emulator PRIVATE tt::rig_emulator_core tt::dds tt::cli)
+add_executable(tt-rig-emulator src/main.cpp src/truth_publisher.cpp)
+target_link_libraries(tt-rig-emulator PRIVATE tt::rig_emulator_core tt::dds tt::msgs tt::convert tt::cli)
 tt_warnings(tt-rig-emulator)

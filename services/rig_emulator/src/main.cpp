@@ -3,6 +3,9 @@
 // real time.
 
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
 #include <cstring>
 #include <cstdio>
 #include <cstdlib>
@@ -12,9 +15,11 @@
 
 #include "controller.hpp"
 #include "server.hpp"
+#include "truth_publisher.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/cli/realtime.hpp"
 #include "tt/core/mechanism_file.hpp"
+#include "tt/dds/clock.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dds/shutdown.hpp"
 
@@ -40,6 +45,11 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
   --realtime PRIO     run the controller cycle and the Modbus server under SCHED_FIFO at PRIO (1..99), as a
                       real servo controller's firmware runs on its own CPU; needs root or CAP_SYS_NICE (refused:
                       a warning, and the emulator runs at normal priority)
+  --truth-rate HZ     publish the emulated plant's true state as tt::TwinTruth on tt/twin/truth at this rate
+                      (default 500; 0: off), stamped on the wall clock, header.writer_id
+                      'tt-rig-emulator (test rig truth)'. A TEST RIG'S TRUTH, for scoring the hardware path
+                      (tt-mission, the tests) as the twin path is scored: a real controller has none, and no
+                      control-path process reads it. The DDS options below choose the domain and profile.
 )";
 
 tt::Vec3 parse_vec3(const std::string& name, const std::string& text) {
@@ -58,7 +68,7 @@ int main(int argc, char** argv) {
   return tt::dds::run_main("tt-rig-emulator", argc, argv, [](tt::dds::MainContext& ctx) {
     tt::cli::Args args(ctx.args);
     if (args.help()) {
-      std::printf("%s", kUsage);
+      std::printf("%s%s", kUsage, std::string(tt::dds::dds_options_help()).c_str());
       return 0;
     }
     tt::rig_emulator::ServerOptions server;
@@ -85,15 +95,37 @@ int main(int argc, char** argv) {
     const double realtime = args.number("--realtime", 0);
     if (realtime != 0 && (realtime < 1 || realtime > 99 || realtime != static_cast<int>(realtime)))
       throw std::invalid_argument("--realtime: must be an integer priority in 1..99");
+    const double truth_rate = args.number("--truth-rate", 500.0);
+    if (!(truth_rate >= 0) || !std::isfinite(truth_rate))
+      throw std::invalid_argument("--truth-rate: must be >= 0 (0: off)");
     args.finish();
 
     if (realtime != 0) tt::cli::set_realtime(static_cast<int>(realtime), *ctx.log, "controller cycle and Modbus server");
     tt::rig_emulator::Controller emulated(controller);
     for (const auto& f : server.faults) ctx.log->info("scheduled fault: {}", f.text);
+    std::unique_ptr<tt::rig_emulator::TruthPublisher> truth;
+    if (truth_rate > 0) {
+      truth = std::make_unique<tt::rig_emulator::TruthPublisher>(ctx.dds, controller.model);
+      // The step's instant on the steady clock, as a wall-clock stamp (the run's time base for the hardware path).
+      const std::int64_t wall_minus_steady = tt::dds::wall_now_ns() - tt::dds::steady_now_ns();
+      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(1e9 / truth_rate)));
+      server.on_step = [&truth, wall_minus_steady, period, next = std::chrono::steady_clock::time_point{}](
+                           std::chrono::steady_clock::time_point at, const tt::dynamics::Sample& sample) mutable {
+        if (at < next) return;
+        next = at + period;
+        const std::int64_t steady_ns =
+            std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count();
+        truth->push(steady_ns + wall_minus_steady, sample);
+      };
+      ctx.log->info("publishing the emulated plant's true state on tt/twin/truth at {} Hz as '{}' (domain {}): a "
+                    "test rig's truth for scoring, never read by the control path",
+                    truth_rate, tt::rig_emulator::kTruthWriterId, ctx.dds.domain_id);
+    }
     std::atomic<bool> stop{false};
     const std::size_t id = tt::dds::ShutdownSignal::instance().add([&stop] { stop = true; });
     tt::rig_emulator::serve(emulated, server, stop);
     tt::dds::ShutdownSignal::instance().remove(id);
+    if (truth && truth->dropped() > 0) ctx.log->warn("{} truth samples dropped (the writer fell behind)", truth->dropped());
     ctx.log->info("stopped");
     return 0;
   });

@@ -104,6 +104,7 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
         const std::lock_guard lock(mutex);
         std::copy(image.begin(), image.end(), mapping->tab_input_registers);
       }
+      if (options.on_step) options.on_step(due, controller.simulator().sample());
       if (Clock::now() - due > std::chrono::milliseconds(20) && ++overruns % 100 == 1)
         spdlog::warn("controller cycle late by more than 20 ms ({} times)", overruns);
     }

@@ -4,7 +4,9 @@
 // controller cycle on its own thread at a fixed rate on the steady clock.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "controller.hpp"
@@ -16,6 +18,9 @@ struct ServerOptions {
   int port{1502};               ///< 0: the system picks one (printed on stdout)
   double cycle_period{1e-3};    ///< controller cycle [s]
   std::vector<Fault> faults{};
+  /// Called on the controller cycle's thread after every step with the instant the step stands for (the
+  /// server's start plus the model time) and the plant's true state; must not block (the test rig's truth).
+  std::function<void(std::chrono::steady_clock::time_point, const dynamics::Sample&)> on_step{};
 };
 
 /// Runs until `stop` becomes true. Prints "listening 127.0.0.1:PORT" on stdout once the socket listens.
