@@ -21,6 +21,19 @@ add_test(NAME bridge_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/cle
 set_tests_properties(bridge_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_bridge_shm)
 gtest_discover_tests(tt_bridge_process_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)
 
+# The test rig's truth: tt-rig-emulator's TwinTruth against the bridge's measurement and the core's closed forms
+# (dds, domain 145, Modbus port 15045).
+add_executable(tt_bridge_truth_test truth_test.cpp)
+target_link_libraries(tt_bridge_truth_test PRIVATE tt::dds tt::core tt::test_support spdlog::spdlog GTest::gtest_main)
+target_compile_definitions(tt_bridge_truth_test PRIVATE
+  "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""
+  "TT_RIG_EMULATOR=\"$<TARGET_FILE:tt-rig-emulator>\""
+  "TT_BRIDGE=\"$<TARGET_FILE:tt-bridge>\""
+  "TT_TEST_LOG_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
+add_dependencies(tt_bridge_truth_test tt-rig-emulator tt-bridge)
+tt_warnings(tt_bridge_truth_test)
+gtest_discover_tests(tt_bridge_truth_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)
+
 # The swap: both deployments, eq. 31 through each, centroid estimates compared (dds, slow).
 add_executable(tt_bridge_swap_test swap_test.cpp)
 target_link_libraries(tt_bridge_swap_test PRIVATE tt::dds tt::core tt::test_support nlohmann_json::nlohmann_json GTest::gtest_main)

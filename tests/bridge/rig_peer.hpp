@@ -2,6 +2,7 @@
 // The test's side of the rig topics: reads tt/rig/state, writes tt/rig/control and (as a fake tt-ik)
 // tt/ik/command; starts tt-rig-emulator and tt-bridge as child processes on a given domain and port.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <ctime>
@@ -75,6 +76,11 @@ inline double seconds_between(std::chrono::system_clock::time_point from, std::c
 inline std::unique_ptr<ChildProcess> start_emulator(const std::string& name, int port, std::vector<std::string> extra = {}) {
   // Real-time priority, as deploy/deployments/bridge.json runs it (a servo controller has its own CPU).
   std::vector<std::string> args{TT_RIG_EMULATOR, "--port", std::to_string(port), "--realtime", "20"};
+  // No truth unless asked for (with a domain): these tests share domain 0's default.
+  if (std::find(extra.begin(), extra.end(), "--truth-rate") == extra.end()) {
+    args.emplace_back("--truth-rate");
+    args.emplace_back("0");
+  }
   args.insert(args.end(), extra.begin(), extra.end());
   auto p = std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_path(name));
   if (!wait_for_log(*p, "listening 127.0.0.1:", 10s)) throw std::runtime_error("emulator did not listen: " + p->output());
