@@ -62,6 +62,7 @@ TEST(LocalShmProfile, ParticipantAddsSharedMemoryToLoopbackUdp) {
   const auto qos = participant.native().get_qos();
   EXPECT_FALSE(qos.transport().use_builtin_transports);
   EXPECT_EQ(qos.transport().user_transports.size(), 2U);
+  ASSERT_FALSE(qos.wire_protocol().builtin.initialPeersList.empty());
   for (const auto& locator : qos.wire_protocol().builtin.initialPeersList)
     EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(locator), "127.0.0.1");
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());

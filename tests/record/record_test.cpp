@@ -422,6 +422,7 @@ TEST(RecordCrash, SigkillLosesAtMostTheLastChunkDuration) {
   const auto must_have = killed_at - std::chrono::duration<double>(kChunkDuration + 0.1 + 0.15);
   const auto due = static_cast<std::size_t>(
       std::count_if(sent_at.begin(), sent_at.end(), [&](SteadyClock::time_point t) { return t < must_have; }));
+  ASSERT_GT(due, 0u) << "nothing was published early enough to be due on disk";
   EXPECT_GE(recovered.size(), due) << "of " << sent.size() << " published\n" << recorder.output();
   EXPECT_GT(due, 0U) << "the stream ran 3 s: over 2 s of it was due";
   std::printf("SIGKILL after %zu messages: %zu recovered (%.2f s of the stream lost)\n", sent.size(),

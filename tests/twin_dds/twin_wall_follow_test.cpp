@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
+#include "external_cause.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/mechanism.hpp"
 #include "tt/dds/clock.hpp"
@@ -87,10 +88,12 @@ TEST(TwinWallClock, ALateStreamIsFollowedAlongItsParabolaThenItsTangentUntilTheT
     return l1_offset + r1 * tau + a * s * (tau - 0.5 * s);
   };
 
-  // A host loaded by other work can starve the best-effort TwinTruth for a while: such an attempt (too few
-  // samples to judge) is repeated from where the rig then holds, at most three times.
+  // Too few truth samples to judge (fewer than 30 of the 70 the twin's 500 Hz gives in the 140 ms window) is a
+  // failure, unless the test saw a cause outside the project while it measured: the kernel dropped UDP
+  // datagrams, or tt-twin or this test waited more than 50 ms for a CPU (25 ticks). Then the attempt is run once
+  // more from where the rig holds, saying so (`RETRY:`).
   bool judged = false;
-  for (int attempt = 1; attempt <= 3 && !judged; ++attempt) {
+  for (int attempt = 1; attempt <= 2 && !judged; ++attempt) {
     if (attempt > 1) {  // the attempt before ended in the command-timeout fault
       for (const tt::RigRequest r : {tt::RIG_REQUEST_RESET, tt::RIG_REQUEST_ENABLE}) {
         tt::RigControl c;
@@ -108,6 +111,7 @@ TEST(TwinWallClock, ALateStreamIsFollowedAlongItsParabolaThenItsTangentUntilTheT
 
     // Two commands on l(t) = l_rest + r0 (t - t0) + a (t - t0)^2 / 2, 2 ms apart, both already late when sent
     // (the second by 4 ms), then nothing.
+    const tt::test::ExternalCause cause({twin.pid(), ::getpid()});
     const std::int64_t t1 = tt::dds::wall_now_ns() - 4'000'000, t0 = t1 - 2'000'000;
     tt::ActuatorCommand c0 = command(t0, l_rest, Vec3::Constant(r0));
     tt::ActuatorCommand c1 = command(t1, l_rest + Vec3::Constant(l1_offset), Vec3::Constant(r1));
@@ -123,15 +127,23 @@ TEST(TwinWallClock, ALateStreamIsFollowedAlongItsParabolaThenItsTangentUntilTheT
       for (int i = 0; i < 3; ++i) error_max = std::max(error_max, std::abs(length[i] - l_rest[i] - expected(tau)));
       ++checked;
     }
-    if (checked < 30 || length_true.empty()) {
-      std::printf("attempt %d starved: %d TwinTruth samples from 45 to 185 ms after the command, %zu in all\n",
-                  attempt, checked, length_true.size());
+    if (checked < 30) {
+      const std::string evidence = cause.evidence(0.05);
+      ASSERT_FALSE(evidence.empty() || attempt == 2)
+          << checked << " TwinTruth samples from 45 to 185 ms after the command (" << length_true.size()
+          << " in all), and no cause outside the project seen" << (evidence.empty() ? "" : " (second attempt)")
+          << ": " << evidence << "\n" << twin.output();
+      std::printf("RETRY: %d TwinTruth samples from 45 to 185 ms after the command: %s\n", checked, evidence.c_str());
       continue;
     }
     judged = true;
-    EXPECT_LT(error_max, 20e-6) << "largest deviation from the parabola, then tangent [m], " << checked << " samples";
+    std::printf("parabola then tangent: max deviation %.3g m over %d TwinTruth samples\n", error_max, checked);
+    // Measured 5.2e-9 .. 6.8e-9 m (3 runs, load average 7, 2 cores): what is left is the gap between the instant
+    // the twin's tick follows and its stamp, times the stream's speed (< 0.06 m/s). 1 um allows a 17 us gap; an
+    // extrapolation error shows in millimetres (a first-order hold: 3.75 mm).
+    EXPECT_LT(error_max, 1e-6) << "largest deviation from the parabola, then tangent [m], " << checked << " samples";
   }
-  EXPECT_TRUE(judged) << "TwinTruth starved in every attempt";
+  ASSERT_TRUE(judged);
 
   std::optional<tt::RigState> last;
   states.take_all([&](const tt::RigState& s, const auto&) { last = s; });
