@@ -2,10 +2,10 @@
 # Issue 7, multi-host: three "hosts" as network namespaces (discovery servers, rig, control), joined by a bridge
 # in the servers' namespace, each started as an operator would: `tt-launch --host NAME hosts.json`.
 #   1. the eq. 31 goal (2 periods, sim time, scored after the first) runs end to end through tt-mission across
-#      the namespaces within 5 mm;
+#      the namespaces within 20 um;
 #   2. the rig's link is cut for longer than every deadline and the participant lease: the planner aborts the
 #      running goal, the rig holds and faults; restored, the rig is seen again, still in fault until a reset,
-#      and after a reset and a slow move back to the start eq. 31 succeeds again within 10 mm;
+#      and after a reset and a slow move back to the start eq. 31 succeeds again within 6 mm;
 #   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
 #      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
 # Every host runs `tt-launch --host NAME hosts.json` (the ds host's launcher runs both discovery servers, the
@@ -13,20 +13,25 @@
 # control host (ttctl, tt-mission) take the environment of its folder rendered by `tt-launch --render`.
 # Everything it makes (namespaces, links, processes, work folder) is removed on exit, also on failure.
 # All addresses live inside the namespaces; the caller's namespace gets no interface, route or address.
-# usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (not root, no ip netns)
+# Without root, ip netns or fast-discovery-server it fails, naming what is missing; TT_ALLOW_SKIP=1 makes that a
+# skip (77). It ends itself after TT_MULTIHOST_TIMEOUT_S (default 165 s, below ctest's 180).
+# usage: multihost_test.sh BIN_DIR SOURCE_DIR     exit 0 pass, 1 fail, 77 skipped (TT_ALLOW_SKIP=1 only)
 set -uo pipefail
 bin="${1:?usage: multihost_test.sh BIN_DIR SOURCE_DIR}"
 src="${2:?usage: multihost_test.sh BIN_DIR SOURCE_DIR}"
+tt_test_name=multihost
+# shellcheck source=../support/test_script.sh
+. "$(dirname "${BASH_SOURCE[0]}")/../support/test_script.sh"
+tt_self_timeout "${TT_MULTIHOST_TIMEOUT_S:-165}" "$@"
 
 log() { printf 'multihost: %s\n' "$*" >&2; }
 fail() { log "FAIL: $*"; exit 1; }
-skip() { log "SKIPPED: $*"; exit 77; }
 
-[ "$(id -u)" -eq 0 ] || skip "needs root to create network namespaces (ip netns)"
-command -v ip >/dev/null || skip "no ip command (iproute2)"
-command -v fast-discovery-server >/dev/null || skip "no fast-discovery-server (fastdds-tools)"
+[ "$(id -u)" -eq 0 ] || tt_missing "root, to create network namespaces (ip netns)"
+command -v ip >/dev/null || tt_missing "the ip command (iproute2)"
+command -v fast-discovery-server >/dev/null || tt_missing "fast-discovery-server (fastdds-tools)"
 probe="tt-mh-$$-probe"
-ip netns add "$probe" 2>/dev/null || skip "ip netns add is not permitted here"
+ip netns add "$probe" 2>/dev/null || tt_missing "permission for ip netns add"
 ip netns del "$probe"
 
 # The profile's 4 MiB socket buffers are capped at these (deploy/multihost/60-tt-multihost.conf); below them
@@ -55,7 +60,7 @@ cleanup() {
   if [ "$status_on_exit" -eq 0 ]; then rm -rf "$work"; else log "logs kept in $work"; fi
 }
 trap cleanup EXIT
-trap 'exit 130' INT TERM
+trap 'log "FAIL: stopped by a signal (own time limit: ${TT_SELF_TIMEOUT:-none} s)"; exit 1' INT TERM
 
 # --- the network: ds carries the bridge (the rig network's switch) and both servers' addresses ------------
 net="10.231.0"
@@ -146,10 +151,12 @@ launch_host "$ns_ctl" ctl
 # --- 1. eq. 31 end to end ----------------------------------------------------------------------------------
 ctl ttctl rig state --timeout 20 >"$work/state0.json" || fail "the rig is not seen from the control host"
 log "rig discovered across namespaces after $(elapsed) s"
-ctl tt-mission --goals eq31 --periods 2 --max-error 0.005 --timeout 20 --out "$work/summary.json" >"$work/mission.log" 2>&1 \
+# Bound 20 um: measured 7.74 um in 3 of 3 runs (sim time: the same figure each run; the secure loop gives the
+# same 7.74 um). Two periods: tt-mission scores the second, 500 samples at 500 Hz (measured 500 in 3 of 3), and
+# itself fails under 450.
+ctl tt-mission --goals eq31 --periods 2 --max-error 2e-5 --timeout 20 --out "$work/summary.json" >"$work/mission.log" 2>&1 \
   || { cat "$work/mission.log" >&2; fail "tt-mission eq31 across hosts"; }
-# Two periods: tt-mission scores after the first. An empty score would pass --max-error vacuously.
-jq -e '.trajectories[0].name == "eq31" and .trajectories[0].samples > 100' "$work/summary.json" >/dev/null \
+jq -e '.trajectories[0].name == "eq31" and .trajectories[0].samples >= 450' "$work/summary.json" >/dev/null \
   || fail "eq. 31 was not scored: $(cat "$work/summary.json")"
 log "eq. 31 across hosts: $(jq -c '{e: [.trajectories[0] | .samples, .max_error_m, .rms_error_m], latency_us}' "$work/summary.json")"
 
@@ -192,9 +199,10 @@ ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset after the cut"
 # slowly, as an operator would, so that the sway has died down before the precision goal.
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable after the reset"
 ctl ttctl goal move-to 0,0,0.5 --duration 20 --wait --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
-# Bound 10 mm, not 5 um as before the cut: what is left of the sway after the slow move still shows
-# (measured 1.4..2.9 mm; 4.7..19 mm with a move as fast as the limits allow; deploy/multihost/README.md).
-ctl tt-mission --goals eq31 --periods 2 --max-error 0.01 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
+# Bound 6 mm, not 20 um as before the cut: what is left of the sway after the slow move still shows
+# (measured 1.4..2.9 mm, deploy/multihost/README.md, and 1.33, 2.17 mm in 2 runs here; 4.7..19 mm with a move as
+# fast as the limits allow).
+ctl tt-mission --goals eq31 --periods 2 --max-error 0.006 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
   || { cat "$work/mission-after.log" >&2; fail "eq31 after the link came back and a reset"; }
 log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .samples, .max_error_m, .rms_error_m]' "$work/summary-after.json")"
 

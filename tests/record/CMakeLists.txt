@@ -28,11 +28,17 @@ tt_warnings(tt_record_test)
 
 add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55)
 set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_record_shm)
-# One ctest entry for the whole binary: its tests share one recording (made once, in SetUpTestSuite) and its
+# One ctest entry for the binary's tests that share one recording (made once, in SetUpTestSuite) and its
 # domains, so they must not run as parallel processes. Measured here: 9 s (the sim-time replay waits for an
 # acknowledgment per sample, up to one 100 ms heartbeat period of the local profile); the timeout is for a hang.
-add_test(NAME record_replay COMMAND tt_record_test)
-set_tests_properties(record_replay PROPERTIES LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 60)
+# The independent Node reader's check is an entry of its own (with a recording of its own), so that a skip of
+# it (TT_ALLOW_SKIP only) is reported as a skip and not inside a pass.
+set(_tt_node_check Recording.TheIndependentReaderDecodesEveryPublishedValue)
+add_test(NAME record_replay COMMAND tt_record_test --gtest_filter=-${_tt_node_check})
+add_test(NAME record_replay.independent_node_reader COMMAND tt_record_test --gtest_filter=${_tt_node_check})
+set_tests_properties(record_replay record_replay.independent_node_reader PROPERTIES
+                     LABELS "dds;replay" FIXTURES_REQUIRED tt_record_shm TIMEOUT 60 RESOURCE_LOCK tt_record_domains)
+tt_allow_skip(record_replay.independent_node_reader REGEX "\\[  SKIPPED \\]")
 
 # Replay regression tests (label replay; domains 56..58): tests/record/data/loop_eq32.mcap, a recording of the
 # sim-time loop made by tests/record/rerecord.sh, replayed into tt-ik and into tt-twin and compared with what

@@ -2,6 +2,8 @@
 // (Foxglove's Node libraries) and against the samples this test published. Domains 50..56.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -174,8 +176,18 @@ class Recording : public ::testing::Test {
     if (with_expected) args.push_back((work_dir() / "expected.json").string());
     return tt::test::run(args, work_dir() / "node.log");
   }
+  /// The independent reader is a second implementation, not an extra: without node the check fails, naming what
+  /// is missing, unless TT_ALLOW_SKIP=1 (a developer's machine), where it is a skip that ctest reports as one.
+  static bool node_allowed_missing() {
+    const char* allow = std::getenv("TT_ALLOW_SKIP");
+    return allow != nullptr && std::string{allow} == "1";
+  }
   static void require_node() {
-    if (std::string{TT_NODE}.empty()) GTEST_SKIP() << "node is not installed: the independent-reader check is skipped";
+    if (std::string{TT_NODE}.empty()) {
+      if (node_allowed_missing()) GTEST_SKIP() << "node is not installed: the independent-reader check is skipped";
+      FAIL() << "node is not installed (deploy/setup.sh installs it): the independent reader cannot run; "
+                "TT_ALLOW_SKIP=1 makes this a skip";
+    }
     ASSERT_TRUE(fs::exists(std::string{TT_RECORD_JS_DIR} + "/node_modules/@mcap/core"))
         << "the reader's npm packages are missing: run deploy/setup.sh (npm ci in tests/record/js)";
   }
@@ -320,6 +332,8 @@ TEST_F(BadFile, TruncatedIsReportedAndTheIntactPartReplayed) {
   if (!std::string{TT_NODE}.empty()) {
     auto [code, out] = node_check(p, false);
     EXPECT_EQ(code, 2) << out;
+  } else if (!node_allowed_missing()) {
+    ADD_FAILURE() << "node is not installed: the independent reader's verdict on the truncated file is missing";
   }
 }
 
@@ -363,6 +377,8 @@ TEST_F(BadFile, BadCrcNotMcapAndUnknownSchemaGiveAClearMessage) {
   if (!std::string{TT_NODE}.empty()) {
     EXPECT_EQ(node_check(crc, false).first, 2);
     EXPECT_EQ(node_check(text, false).first, 2);
+  } else if (!node_allowed_missing()) {
+    ADD_FAILURE() << "node is not installed: the independent reader's verdict on the bad files is missing";
   }
 }
 

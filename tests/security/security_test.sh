@@ -16,7 +16,10 @@
 # authorised watcher) in the attacker's seq range, and end with a positive control on the same rig: tt-ik's
 # certificate gets its commands applied (so a zero is not a broken counter).
 # Each case makes its keystore in a temporary folder and runs in a network namespace of its own with only
-# loopback (so the capture sees only this test's traffic); not root: skipped (77).
+# loopback (so the capture sees only this test's traffic). Without root or namespaces the case fails, naming
+# what is missing; TT_ALLOW_SKIP=1 makes that a skip (77). The script ends itself after TT_SECURITY_TIMEOUT_S
+# (default 220 s, below ctest's 240) and removes its processes and every private key on every exit; the logs
+# of a failed case are kept.
 # usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID        exit 0 pass, 1 fail, 77 skipped
 # TT_SECURITY_METADATA=ENCRYPT|SIGN|NONE runs a case with another governance metadata protection.
 set -uo pipefail
@@ -25,17 +28,20 @@ bin="${2:?usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID}"
 src="${3:?usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID}"
 domain="${4:?usage: security_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN_ID}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+tt_test_name="security[$case_name]"
+# shellcheck source=../support/test_script.sh
+. "$here/../support/test_script.sh"
+tt_self_timeout "${TT_SECURITY_TIMEOUT_S:-$([ "$case_name" = keystore ] && echo 100 || echo 220)}" "$@"
 
 log() { printf 'security[%s]: %s\n' "$case_name" "$*" >&2; }
 fail() { log "FAIL: $*"; exit 1; }
-skip() { log "SKIPPED: $*"; exit 77; }
 
 command -v openssl >/dev/null || fail "openssl missing (deploy/setup.sh installs it)"
 command -v jq >/dev/null || fail "jq missing (deploy/setup.sh installs it)"
 
 if [ "$case_name" != keystore ] && [ "${TT_SECURITY_NETNS:-}" != "$$-inside" ]; then
-  [ "$(id -u)" -eq 0 ] || skip "needs root for a private network namespace (unshare --net)"
-  unshare --net true 2>/dev/null || skip "unshare --net is not permitted here"
+  [ "$(id -u)" -eq 0 ] || tt_missing "root, for a private network namespace (unshare --net)"
+  unshare --net true 2>/dev/null || tt_missing "permission for unshare --net"
   # Re-run this script inside a namespace of its own; the marker carries the child's pid-to-be via exec.
   exec unshare --net bash -c 'ip link set lo up && export TT_SECURITY_NETNS="$$-inside" && exec "$0" "$@"' \
     "$0" "$@"
@@ -49,11 +55,16 @@ cleanup() {
   for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
   sleep 0.3
   for pid in "${pids[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
-  # The logs of a failed run are kept; its keys are test-only, made for this run, and removed with it otherwise.
-  if [ "$status_on_exit" -eq 0 ]; then rm -rf "$work"; else log "logs kept in $work"; fi
+  # The logs of a failed run are kept, never its private keys (test-only, made for this run).
+  if [ "$status_on_exit" -eq 0 ]; then
+    rm -rf "$work"
+  else
+    find "$work" \( -name 'key.pem' -o -name '*.key' \) -delete 2>/dev/null
+    log "logs kept in $work (private keys removed)"
+  fi
 }
 trap cleanup EXIT
-trap 'exit 130' INT TERM
+trap 'log "FAIL: stopped by a signal (own time limit: ${TT_SELF_TIMEOUT:-none} s)"; exit 1' INT TERM
 pass() { status_on_exit=0; log "PASS"; exit 0; }
 
 keystore() {  # keystore DIR [make-keystore options]: the keystore of the processes these tests run
@@ -178,17 +189,17 @@ deployment() {
      "$src/deploy/deployments/main-job-secure.json" >"$out" || fail "could not write $out"
 }
 run_loop() {  # run_loop DEPLOYMENT LOG: tt-launch to the end of the mission; its exit status
-  timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1 && return 0
-  # The residual of deploy/security/README.md ("Start-up key exchange and stalls"): a sim-time lockstep that
-  # stalls on one sample ("the loop stalled"; not seen in 140 sim-time campaign runs, seen before under load). One
-  # more run, said loudly; any other failure, or a second one, fails the test. Not the start-up key-exchange
-  # fault any more (tt-ik without RigDescription, the planner without RigState or tt-ik's Health): tt::dds
-  # recreates a starved secure reader, so that one must not come back, and it fails the test if it does.
-  local known='the loop stalled'
-  grep -Eq "$known" "$2" || return 1
-  log "RETRY: $(grep -Eo "($known).*" "$2" | head -1); running it once more"
-  mv "$2" "$2.stalled"
-  timeout 200 "$bin/tt-launch" "$1" >"$2" 2>&1
+  # One run takes 8-11 s here (5 runs of the loop case, load average 7). A failed run is run once more only when
+  # the kernel dropped UDP datagrams meanwhile (the stalls of deploy/security/README.md, "Start-up key exchange
+  # and stalls", come with such drops); any other failure, or a second one, fails the test.
+  local udp_before cause
+  udp_before="$(tt_udp_receive_errors)"
+  timeout 45 "$bin/tt-launch" "$1" >"$2" 2>&1 && return 0
+  cause="$(tt_retry_cause "$udp_before")"
+  [ -n "$cause" ] || return 1
+  log "RETRY: $cause; the failed run: $(grep -E 'error|critical' "$2" | head -1)"
+  mv "$2" "$2.failed"
+  timeout 45 "$bin/tt-launch" "$1" >"$2" 2>&1
 }
 check_summary() {  # check_summary FILE
   [ -f "$1" ] || fail "no summary $1"
@@ -196,9 +207,11 @@ check_summary() {  # check_summary FILE
   n="$(jq '.trajectories | length' "$1")"
   samples="$(jq '.trajectories[0].samples // 0' "$1")"
   err="$(jq '.trajectories[0].max_error_m // 1' "$1")"
-  [ "$n" -eq 1 ] && [ "$samples" -gt 100 ] || fail "$1: expected one scored trajectory, got $n with $samples samples"
-  # The same bound as the local loop meets (the profile must not change the control, only its transport).
-  awk -v e="$err" 'BEGIN { exit !(e < 0.01) }' || fail "$1: max tracking error $err m >= 10 mm"
+  # One period scored at 500 Hz: 500 samples (measured 500 in 5 of 5 runs); tt-mission itself fails under 450.
+  [ "$n" -eq 1 ] && [ "$samples" -ge 450 ] || fail "$1: expected one scored trajectory, got $n with $samples samples"
+  # The profile must not change the control, only its transport: measured 7.74 um in 5 of 5 runs (sim time, so
+  # the same figure each run; the local profile's eq. 31 in e2e: 8.2 um), bound 20 um.
+  awk -v e="$err" 'BEGIN { exit !(e < 2e-5) }' || fail "$1: max tracking error $err m >= 20 um"
   log "eq31: $samples samples, max error $err m, latency p50 $(jq '.latency_us.p50' "$1") us"
 }
 

@@ -24,12 +24,7 @@ add_dependencies(tt_ttctl_dds_test ttctl)
 tt_warnings(tt_ttctl_dds_test)
 
 # Shared-memory files (/dev/shm/fastrtps_*) of a participant that could not delete them (a killed ttctl) are
-# removed after these tests; `fastdds shm clean` leaves segments that live processes use.
-find_program(TT_FASTDDS_CLI fastdds DOC "Fast DDS CLI (fastdds-tools)")
-if(TT_FASTDDS_CLI)
-  add_test(NAME ttctl_shm_clean COMMAND "${TT_FASTDDS_CLI}" shm clean)
-else()
-  add_test(NAME ttctl_shm_clean COMMAND "${CMAKE_COMMAND}" -E echo "fastdds CLI not found; shm files left as they are")
-endif()
+# removed after these tests (see tests/dds/clean_shm.sh).
+add_test(NAME ttctl_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 60 61 62 63 64 65 66 67 68 69 179)
 set_tests_properties(ttctl_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt_ttctl_shm)
 gtest_discover_tests(tt_ttctl_dds_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_ttctl_shm TIMEOUT 90)
