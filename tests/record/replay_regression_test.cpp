@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -235,6 +237,49 @@ std::string loop_problem() {
   } while (false)
 
 TEST(ReplayRecording, IsACompleteSimTimeLoop) { TT_REQUIRE_COMPLETE_RECORDING(); }
+
+// The recording is the expected output of every replay test, so it must be right when made, not only complete:
+// scored here from its own samples (a second scoring beside tt-mission's: in sim time a truth is stamped like the
+// setpoint it answers) against the bounds the main job's test asserts: the centroid within 0.1 mm of the path
+// (e2e.paper_trajectories_track_within_0.1mm), every true actuator force within the rig's [force_min, force_max]
+// and every top-cable tension above the rig's cable_tension_min (deploy/mechanism/paper_rig.json, the limits the
+// planner and tt-ik hold a goal to). rerecord.sh runs this before it replaces the checked-in file.
+TEST(ReplayRecording, TracksWithinTheMainJobsBounds) {
+  TT_REQUIRE_COMPLETE_RECORDING();
+  nlohmann::json rig;
+  std::ifstream{TT_MECHANISM_FILE} >> rig;
+  const double force_min = rig["mechanism"]["actuator"]["force_min"].get<double>();
+  const double force_max = rig["mechanism"]["actuator"]["force_max"].get<double>();
+  const double tension_min = rig["mechanism"]["cable_tension_min"].get<double>();
+  const auto truths = by_stamp(recorded().truths);
+  std::size_t scored = 0, compared = 0;
+  double error_max = 0.0, force_low = 1e300, force_high = -1e300, tension_low = 1e300;
+  for (const tt::Setpoint& s : recorded().setpoints) {
+    if (!s.scored()) continue;
+    ++scored;
+    const auto t = truths.find(s.header().stamp_ns());
+    if (t == truths.end()) continue;
+    ++compared;
+    double e2 = 0.0;
+    for (int i = 0; i < 3; ++i) e2 += std::pow(t->second.position_base()[i] - s.position_base()[i], 2);
+    error_max = std::max(error_max, std::sqrt(e2));
+    for (int i = 0; i < 3; ++i) {
+      force_low = std::min(force_low, t->second.actuator_force()[i]);
+      force_high = std::max(force_high, t->second.actuator_force()[i]);
+      tension_low = std::min(tension_low, t->second.cable_tension()[i]);
+    }
+  }
+  std::printf("recording: %zu of %zu scored setpoints with their truth; max error %.3g m, forces %.1f..%.1f N, "
+              "least tension %.2f N\n", compared, scored, error_max, force_low, force_high, tension_low);
+  // One 1 s period at the recording's 125 Hz: 125 scored setpoints; the truth travelled best effort, so up to
+  // 10 % may be missing (tt-mission's margin).
+  ASSERT_GE(scored, 120u) << kRecording;
+  ASSERT_GE(compared, scored * 9 / 10) << kRecording << ": too few truths to score the recording";
+  EXPECT_LT(error_max, 1e-4) << kRecording;
+  EXPECT_GE(force_low, force_min) << kRecording;
+  EXPECT_LE(force_high, force_max) << kRecording;
+  EXPECT_GT(tension_low, tension_min) << kRecording;
+}
 
 TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
   TT_REQUIRE_COMPLETE_RECORDING();
