@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 add_subdirectory(core)
 add_subdirectory(dynamics)
+add_subdirectory(estimation)
 add_subdirectory(feedforward)
 if(TT_WITH_DDS)
   add_subdirectory(loop)

@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(dynamics)
+add_subdirectory(estimation)
 add_subdirectory(feedforward)
 add_subdirectory(planning)
 add_subdirectory(app)
