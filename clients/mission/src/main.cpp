@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "scorecard.hpp"
@@ -43,6 +44,8 @@ Runs goals through tt-planner on a live rig and scores them (the README's main j
   --compare FILE          a summary of the same goals run with another IK mode: its max errors are reported
                           beside these as max_error_quasistatic_m
   --label TEXT            a name for this run in the summary
+  --other-rig FILE        the summary of the same goals run on the other rig path (the twin's for a bridge run,
+                          the bridge's for a twin run): the summary gets a `rigs` section with both side by side
   --timeout S             how long to wait for the rig and the planner to answer (default 10)
   --ready-timeout S       how long a goal is sent again while the planner refuses it because the loop is not
                           ready yet (no rig state or description, rig not yet enabled, no IK service ready);
@@ -64,6 +67,7 @@ struct Options {
   double period{1.0};
   std::string out{"summary.json"};
   std::string compare;
+  std::string other_rig;
   std::string label;
   double timeout{10.0};
   double ready_timeout{10.0};
@@ -133,12 +137,15 @@ class Mission {
     loop.on_data(commands_, [this] {
       commands_.take_all([this](const tt::ActuatorCommand& c, const auto&) {
         command_to_setpoint_[c.header().seq()] = c.setpoint_seq();
+        if (recorder_) recorder_->add_command(c.header().stamp_ns(), c.length_commanded(), c.length_rate_commanded());
       });
     });
     loop.on_data(states_, [this] {
       states_.take_all([this](const tt::RigState& s, const eprosima::fastdds::dds::SampleInfo& info) {
         state_ = s;
         note_latency(s.last_command_seq(), info.source_timestamp.to_ns());
+        if (recorder_)
+          recorder_->add_state(s.header().stamp_ns(), s.length_measured(), s.position_estimate_base(), s.pose_valid());
       });
     });
     loop.on_data(truth_, [this] {
@@ -204,6 +211,7 @@ class Mission {
         {"latency_us", tt::mission::to_json(tt::mission::latency_stats(latencies))},
         {"ik_rejections", ik_rejections_},
         {"truth_samples", truth_samples_}};
+    if (!options_.other_rig.empty()) add_rigs(summary);
     std::ofstream(options_.out) << summary.dump(2) << "\n";
     print(summary);
     std::printf("%s\n", std::filesystem::absolute(options_.out).c_str());
@@ -365,6 +373,47 @@ class Mission {
         }
   }
 
+  void add_rigs(nlohmann::json& summary) const {
+    try {
+      std::ifstream in(options_.other_rig);
+      summary["rigs"] = tt::mission::rigs_section(summary, nlohmann::json::parse(in));
+    } catch (const std::exception& e) {
+      node_.log().warn("no rigs section: cannot read the other rig's summary {}: {}", options_.other_rig, e.what());
+    }
+  }
+
+  /// The rigs section as a table, one column per path.
+  static void print_rigs(const nlohmann::json& rigs) {
+    std::printf("\n== the two rig paths (errors in mm; each against its own rig's truth)\n%-44s", "");
+    for (const auto& [path, r] : rigs.items())
+      std::printf(" %18s", (path + ", " + r["time_base"].get<std::string>()).c_str());
+    std::printf("\n");
+    const std::pair<const char*, const char*> rows[] = {
+        {"tracking_error_max_m", "tracking error vs truth, max"},
+        {"estimate_error_p50_m", "pose estimate vs truth, p50"},
+        {"estimate_error_max_m", "pose estimate vs truth, max"},
+        {"following_error_p50_m", "measured - commanded length, p50"},
+        {"following_error_max_m", "measured - commanded length, max"},
+        {"following_error_change_p99_m", "  its change over a period, p99"},
+        {"following_error_change_max_m", "  its change over a period, max"}};
+    std::set<std::string> names;
+    for (const auto& [path, r] : rigs.items())
+      for (const auto& [name, t] : r["trajectories"].items()) names.insert(name);
+    for (const std::string& name : names)
+      for (const auto& [key, text] : rows) {
+        std::printf("%-44s", (name + ": " + text).c_str());
+        for (const auto& [path, r] : rigs.items()) {
+          const nlohmann::json& t = r["trajectories"];
+          if (t.contains(name)) std::printf(" %18.3f", t[name][key].get<double>() * 1e3);
+          else std::printf(" %18s", "-");
+        }
+        std::printf("\n");
+      }
+    std::printf("%-44s", "deadline misses (latency over the period)");
+    for (const auto& [path, r] : rigs.items()) std::printf(" %18zu", r["deadline_misses"].get<std::size_t>());
+    std::printf("\n");
+  }
+
   void print(const nlohmann::json& summary) const {
     std::printf("\n== %s (%s rig, %s actuators, %s time)\n", options_.label.empty() ? "summary" : options_.label.c_str(),
                 summary["rig"]["backend"].get<std::string>().c_str(), summary["rig"]["actuator_model"].get<std::string>().c_str(),
@@ -383,6 +432,7 @@ class Mission {
                 "%zu over %.1f ms\n",
                 l["p50"].get<double>(), l["p99"].get<double>(), l["max"].get<double>(), l["count"].get<std::size_t>(),
                 summary["deadline_misses"].get<std::size_t>(), options_.control_period * 1e3);
+    if (summary.contains("rigs")) print_rigs(summary["rigs"]);
   }
 
   tt::dds::Node& node_;
@@ -434,6 +484,7 @@ int main(int argc, char** argv) {
     options.out = args.string("--out", options.out);
     options.compare = args.string("--compare", "");
     options.label = args.string("--label", "");
+    options.other_rig = args.string("--other-rig", "");
     options.timeout = args.positive("--timeout", 10.0);
     options.ready_timeout = args.positive("--ready-timeout", options.timeout);
     options.max_error = args.number("--max-error", -1.0);
