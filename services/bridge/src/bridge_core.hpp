@@ -13,7 +13,11 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
+
+#include "fault.hpp"
+#include "watches.hpp"
 
 #include "tt/core/statics.hpp"
 #include "tt/dynamics/model.hpp"
@@ -26,9 +30,10 @@
 
 namespace tt::bridge {
 
-/// The error text of a status whose registers arrived but were rejected (the connection is fine, the
-/// controller is not): such a status faults with RIG_FAULT_CONTROLLER, a transport failure with
-/// RIG_FAULT_COMMUNICATION.
+/// How the Modbus client begins the text of a status whose registers arrived but were rejected (the connection
+/// is fine, the controller is not; modbus_map::Failure::rejected): such a status faults with
+/// RIG_FAULT_CONTROLLER, a transport failure with RIG_FAULT_COMMUNICATION. Text only: the core decides on the
+/// Result's failure.
 inline constexpr const char* kRejectedPrefix = "register value rejected: ";
 
 struct BridgeConfig {
@@ -94,8 +99,10 @@ class BridgeCore {
   std::string on_request(tt::RigRequest request, std::int64_t steady_ns);
 
   /// One cycle at steady time `steady_ns` (stamp `stamp_ns` in the run's time base). `status` is the decoded
-  /// controller status, or nullopt with `error` when the controller could not be read (connection lost or
-  /// a register value rejected).
+  /// controller status, or nullopt with `error` and `failure` when the controller could not be read (transport:
+  /// connection lost; rejected: a register value outside the map). Reads as its stages: a failed read; a new
+  /// connection; the measurement; the controller's watches; the state and its pose; the target; the motion's
+  /// watches; the registers to write.
   /// `read_round_trip_s` is how long the read of `status` took (request sent to reply decoded) [s]; 0 when
   /// unknown. The state's stamp is `stamp_ns`, the instant of the measurement, unless the controller's
   /// heartbeat has not moved since the last read: a repeated measurement keeps its first stamp.
@@ -131,7 +138,39 @@ class BridgeCore {
   [[nodiscard]] Statistics take_statistics() { return std::exchange(statistics_, Statistics{}); }
 
  private:
-  void raise(std::uint32_t bits, const std::string& cause, const std::string& reason);
+  /// What the controller reported this cycle, in SI.
+  struct Measurement {
+    Vec3 length{Vec3::Zero()};      ///< [m]
+    Vec3 velocity{Vec3::Zero()};    ///< [m/s]
+    Vec3 force{Vec3::Zero()};       ///< chamber force p_A A_A - p_B A_B [N]
+    Vec3 pressure_a{Vec3::Zero()};  ///< [Pa]
+    Vec3 pressure_b{Vec3::Zero()};  ///< [Pa]
+  };
+  /// Where the axes are to be this cycle.
+  struct Target {
+    Vec3 length{Vec3::Zero()};  ///< [m]
+    Vec3 rate{Vec3::Zero()};    ///< [m/s]
+    Vec3 force{Vec3::Zero()};   ///< feed-forward [N]
+    bool from_command{false};   ///< following a command at most command_fresh_time old
+    bool clamped{false};        ///< clamped to stroke or speed
+    bool finite{true};          ///< false: the command was not finite (nothing of it is used)
+  };
+
+  /// Records a fault (nothing for nullopt); each cause and axis once until a reset.
+  void raise(const std::optional<Fault>& fault);
+  [[nodiscard]] CycleOutput on_read_failed(std::int64_t stamp_ns,
+                                           const modbus_map::Result<modbus_map::ControllerStatus>& status);
+  void on_connected(const modbus_map::ControllerStatus& st, std::int64_t steady_ns, std::int64_t stamp_ns);
+  void watch_controller(const modbus_map::ControllerStatus& st, std::int64_t steady_ns, std::int64_t stamp_ns,
+                        double read_round_trip_s);
+  [[nodiscard]] Target follow(std::int64_t steady_ns) const;
+  /// The force check that applies this cycle (`moving`: against the feed-forward; else at rest against the
+  /// statics), nullopt when none does [N].
+  [[nodiscard]] std::optional<double> force_mismatch(const Measurement& m, const Target& target, bool pose_valid,
+                                                     bool& moving);
+  void watch_motion(const Measurement& m, const Target& target, bool pose_valid, std::int64_t steady_ns);
+  [[nodiscard]] modbus_map::HoldingImage registers(const Target& target, const Vec3& length_measured,
+                                                   std::int64_t steady_ns);
   void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
   modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
 
@@ -140,7 +179,6 @@ class BridgeCore {
   rig::RigLifecycle lifecycle_{};
   bool configured_{false};
   bool connected_{false};
-  std::string comm_error_{};
   // latest command
   std::optional<tt::ActuatorCommand> command_{};
   std::int64_t command_steady_ns_{0};      ///< when the latest command arrived (the timeout counts from here)
@@ -152,22 +190,17 @@ class BridgeCore {
   // held targets while not following a command
   Vec3 hold_length_{Vec3::Zero()};
   bool hold_valid_{false};
-  // controller supervision
-  std::uint16_t heartbeat_previous_{0};
-  std::int64_t heartbeat_changed_ns_{0};
-  std::int64_t measurement_stamp_ns_{0};  ///< stamp of the first read that saw the current heartbeat
-  bool measurement_stamp_valid_{false};
-  std::array<std::int32_t, 3> length_counts_previous_{};
-  std::array<std::int64_t, 3> length_changed_ns_{};
-  std::int64_t force_mismatch_since_ns_{-1};
-  std::array<std::int64_t, 3> following_since_ns_{-1, -1, -1};
-  std::int64_t slow_since_ns_{-1};
-  int slow_reads_{0};
+  // supervision
+  HeartbeatWatch heartbeat_;
+  RoundTripWatch round_trip_;
+  std::array<StalenessWatch, 3> staleness_;
+  ForceWatch force_;
+  std::array<FollowingWatch, 3> following_;
   Statistics statistics_{};
   std::int64_t reset_until_ns_{0};
   std::uint16_t host_heartbeat_{0};
   long commands_written_{0};
-  std::set<std::string> raised_causes_{};  ///< since the last reset
+  std::set<std::tuple<FaultCause, int>> raised_causes_{};  ///< (cause, axis) since the last reset
   std::string fault_text_{};               ///< every cause since the last reset, in order
   // last measurement, for the states published after the connection is lost
   tt::RigState last_state_{};

@@ -10,7 +10,7 @@ namespace {
 
 template <class T>
 Result<T> fail(std::string text) {
-  return Result<T>{std::nullopt, std::move(text)};
+  return Result<T>{std::nullopt, std::move(text), Failure::rejected};
 }
 
 /// Rounds value / scale to an int32 count; nullopt when not finite or beyond int32.

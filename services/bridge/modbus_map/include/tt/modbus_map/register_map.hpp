@@ -78,11 +78,16 @@ inline constexpr double kPressurePerCount = 1.0;    ///< [Pa]
 inline constexpr double kValvePerCount = 1e-4;      ///< [-]
 inline constexpr std::int32_t kValveCountMax = 10000;
 
+/// Why a Result has no value: the registers were there but hold what the map does not allow (rejected: every
+/// encode and decode failure), or they never arrived (transport: connection, timeout; the Modbus client's).
+enum class Failure { transport, rejected };
+
 /// A value or the reason there is none. Periodic paths get this, never an exception.
 template <class T>
 struct Result {
   std::optional<T> value{};
   std::string error{};  ///< empty when value is set
+  Failure failure{Failure::transport};  ///< meaningful only without a value
   [[nodiscard]] bool ok() const { return value.has_value(); }
 };
 
