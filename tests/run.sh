@@ -40,8 +40,9 @@ fi
 dds_ran=0
 if [ ${#netns[@]} -gt 0 ]; then
   dds_ran=1
-  "${netns[@]}" bash -c 'ip link set lo up && exec ctest --test-dir "$0" --output-on-failure -L "dds|replay" --output-junit "$1"' \
-    "$build" "$results/dds.xml" || status=1
+  "${netns[@]}" bash -c 'ip link set lo up &&
+      exec ctest --test-dir "$0" --output-on-failure -L "dds|replay" --output-junit "$1"' "$build" "$results/dds.xml" ||
+    status=1
 elif [ "$allow_skip" = ON ]; then
   dds_ran=1
   ctest --test-dir "$build" --output-on-failure -L 'dds|replay' --output-junit "$results/dds.xml" || status=1

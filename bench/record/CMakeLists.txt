@@ -7,7 +7,9 @@ tt_warnings(bench_record)
 # bench_record_dds: tt-record and tt-replay as processes over DDS (domains 120, 121): the rate tt-record
 # sustains without loss, bytes per message, replay timing error at rate 1.
 add_executable(bench_record_dds bench_record_dds.cpp)
-target_include_directories(bench_record_dds PRIVATE "${PROJECT_SOURCE_DIR}/tests/record")  # process.hpp
+# process.hpp, and the spawn.hpp it uses
+target_include_directories(bench_record_dds PRIVATE "${PROJECT_SOURCE_DIR}/tests/record"
+                           "${PROJECT_SOURCE_DIR}/tests/support")
 target_link_libraries(bench_record_dds PRIVATE tt::mcap tt::dds tt::msgs tt::test_samples benchmark::benchmark)
 target_compile_definitions(bench_record_dds PRIVATE
   "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""

@@ -14,18 +14,17 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "exit_status.hpp"
+#include "spawn.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/dds/wait_loop.hpp"
 #include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/topics.hpp"
 
-extern char** environ;
 
 namespace {
 
@@ -38,29 +37,25 @@ class Child {
   explicit Child(std::vector<std::string> args) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int rc = ::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
+    try {
+      pid_ = tt::test::spawn_process(args, {}, {.stdout_fd = fds[1]});  // stderr: the test's
+    } catch (...) {
+      ::close(fds[0]);
+      ::close(fds[1]);
+      throw;
+    }
     ::close(fds[1]);
     out_ = fds[0];
-    if (rc != 0) {
-      ::close(out_);
-      throw std::runtime_error(std::string{"posix_spawn "} + args[0] + ": " + std::strerror(rc));
-    }
   }
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
   ~Child() {
+    tt::test::signal_group(pid_, SIGKILL);
     if (!status_) {
-      ::kill(pid_, SIGKILL);
       int status = 0;
       ::waitpid(pid_, &status, 0);
     }
+    tt::test::forget_process(pid_);
     ::close(out_);
   }
 

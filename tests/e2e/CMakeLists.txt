@@ -25,7 +25,8 @@ set_tests_properties(e2e.paper_trajectories_track_within_0.1mm PROPERTIES
 # The same loop with the truth stream cut: the goal succeeds, nothing is scored, and tt-mission must fail for it
 # (exit 6) rather than pass --max-error on an empty set.
 add_test(NAME e2e.truth_stream_cut_fails_the_mission
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh 6 "eq31: scored 0 truth samples, expected at least 450"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh
+                 6 "eq31: scored 0 truth samples, expected at least 450"
                  $<TARGET_FILE:tt-launch> ${CMAKE_CURRENT_SOURCE_DIR}/truth_cut.json
          WORKING_DIRECTORY "${TT_E2E_OUTPUT_DIR}")
 set_tests_properties(e2e.truth_stream_cut_fails_the_mission PROPERTIES

@@ -3,10 +3,14 @@
 # is named with its status, a successful task ends the deployment with 0, Ctrl-C stops everyone cleanly,
 # start_delay_s delays a start (and a Ctrl-C during the delay), a host without the rig runs its processes, and
 # a malformed or empty file is refused with the field named.
+# It ends itself after 110 s (ctest's TIMEOUT is 120), removing its folder on every exit.
 set -u
 launch="$1"
-work="$(mktemp -d)"
+. "$(dirname "${BASH_SOURCE[0]}")/../support/test_script.sh"
+tt_self_timeout 110 "$@"
+work="$(mktemp -d "${TMPDIR:-/tmp}/tt-launcher-test.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
+trap 'echo "launcher_test: FAIL: stopped by a signal (own time limit 110 s)" >&2; exit 1' INT TERM
 echo '<profiles/>' > "$work/p.xml"
 failures=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; failures=$((failures + 1)); fi; }

@@ -9,11 +9,15 @@
 #     servers before the clients with the host's environment, keeps the others running when one of two servers
 #     dies, and removes its runtime folder on exit; without --host it refuses and lists the hosts.
 # usage: multihost_hosts_test.sh TT_LAUNCH SOURCE_DIR
+# It ends itself after 55 s (ctest's TIMEOUT is 60), removing its folder on every exit.
 set -u
 launch="$1"
 src="$2"
-work="$(mktemp -d)"
+. "$(dirname "${BASH_SOURCE[0]}")/../support/test_script.sh"
+tt_self_timeout 55 "$@"
+work="$(mktemp -d "${TMPDIR:-/tmp}/tt-multihost-hosts-test.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
+trap 'echo "multihost_hosts_test: FAIL: stopped by a signal (own time limit 55 s)" >&2; exit 1' INT TERM
 export XDG_RUNTIME_DIR="$work/run"   # where --host renders (and --dry-run keeps) the host's profile
 mkdir -p "$XDG_RUNTIME_DIR"
 failures=0

@@ -15,8 +15,8 @@ gtest_discover_tests(tt_mcap_test PROPERTIES LABELS unit)
 
 add_executable(tt_record_test record_test.cpp)
 target_sources(tt_record_test PRIVATE process.hpp work_dir.hpp)
-target_link_libraries(tt_record_test PRIVATE tt::mcap tt::recording tt::dds tt::test_samples nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
+target_link_libraries(tt_record_test PRIVATE tt::mcap tt::recording tt::dds tt::test_samples tt::test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(tt_record_test PRIVATE
   "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
   "TT_RECORD_EXE=\"$<TARGET_FILE:tt-record>\""

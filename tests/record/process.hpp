@@ -1,5 +1,6 @@
 #pragma once
-// A child process for the record/replay tests: stdout and stderr into one file, bounded waits, killed at the end.
+// A child process for the record/replay tests: stdout and stderr into one file, bounded waits, killed with its
+// process group at the end (tests/support/spawn.hpp: it also dies when the test binary does).
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -7,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <spawn.h>
 #include <stdexcept>
 #include <string>
 #include <sys/wait.h>
@@ -15,32 +15,24 @@
 #include <unistd.h>
 #include <vector>
 
-extern char** environ;
+#include "spawn.hpp"
 
 namespace tt::test {
 
 class Process {
  public:
   Process(std::vector<std::string> args, std::filesystem::path output) : output_{std::move(output)} {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int rc = ::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw std::runtime_error(std::string{"posix_spawn "} + args[0] + ": " + std::strerror(rc));
+    pid_ = spawn_process(args, {}, {.log_path = output_.string()});
   }
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
   ~Process() {
+    signal_group(pid_, SIGKILL);
     if (!status_) {
-      ::kill(pid_, SIGKILL);
       int status = 0;
       ::waitpid(pid_, &status, 0);
     }
+    forget_process(pid_);
   }
   /// Exit code once exited (128 + signal when killed by one); nullopt while running after `timeout`.
   std::optional<int> wait(std::chrono::milliseconds timeout) {
@@ -49,6 +41,7 @@ class Process {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        signal_group(pid_, SIGKILL);  // what it left behind in its group
       } else if (std::chrono::steady_clock::now() >= deadline) {
         return std::nullopt;
       } else {

@@ -17,7 +17,8 @@ build="$(cd "${1:-build}" && pwd)"
 launch="${build}/bin/tt-launch"
 [[ -x "${launch}" ]] || { echo "rerecord.sh: ${launch} not found; build first (cmake --build ${build})" >&2; exit 2; }
 test_exe="${build}/bin/tt_replay_regression_test"
-[[ -x "${test_exe}" ]] || { echo "rerecord.sh: ${test_exe} not found; build tt_replay_regression_test first" >&2; exit 2; }
+[[ -x "${test_exe}" ]] ||
+  { echo "rerecord.sh: ${test_exe} not found; build tt_replay_regression_test first" >&2; exit 2; }
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/tt-rerecord.XXXXXX")"
 trap 'rm -rf "${work}"' EXIT

@@ -1,6 +1,7 @@
 # Issue 7 items 3-4: the `secure` profile (deploy/security/make-keystore.sh). Every test makes its keystore in a
 # temporary folder and runs in a network namespace of its own with only loopback (root; without it the test
-# fails, or skips under TT_ALLOW_SKIP), so a capture on lo sees only that test's traffic. Domain ids 130..139, and 161 (heal).
+# fails, or skips under TT_ALLOW_SKIP), so a capture on lo sees only that test's traffic. Domain ids 130..139,
+# and 161 (heal).
 add_executable(tt_security_probe security_probe.cpp)
 target_link_libraries(tt_security_probe PRIVATE tt::dds tt::cli nlohmann_json::nlohmann_json)
 tt_warnings(tt_security_probe)

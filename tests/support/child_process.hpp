@@ -1,7 +1,8 @@
 #pragma once
 // A child process for integration tests: spawned with extra environment, its stdout and stderr going to a
 // log file (never a pipe nobody drains, which would stall a chatty service), every wait bounded, and killed
-// when the test ends however it ends.
+// with its process group when the test ends however it ends (spawn.hpp: its own group, PR_SET_PDEATHSIG, a
+// reaper at exit and on fatal signals).
 
 #include <chrono>
 #include <csignal>
@@ -15,12 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
+#include "spawn.hpp"
 
 namespace tt::test {
 
@@ -38,33 +37,21 @@ class ChildProcess {
     for (const auto& [k, v] : env) merged[k] = v;
     std::vector<std::string> env_storage;
     for (const auto& [k, v] : merged) env_storage.push_back(k + "=" + v);
-    std::vector<char*> envp;
-    for (auto& e : env_storage) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    const int rc = ::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw std::runtime_error("posix_spawn " + args[0] + ": " + std::strerror(rc));
+    pid_ = spawn_process(args, env_storage, {.log_path = log_path_});
   }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   ~ChildProcess() {
+    signal_group(pid_, SIGKILL);
     if (!status_) {
-      ::kill(pid_, SIGKILL);
       int status = 0;
       ::waitpid(pid_, &status, 0);
     }
+    forget_process(pid_);
   }
 
   [[nodiscard]] pid_t pid() const { return pid_; }
+  /// Signals the child itself (not its group: a test stopping or killing one service).
   void signal(int signal_number) const {
     if (!status_) ::kill(pid_, signal_number);
   }
@@ -76,6 +63,7 @@ class ChildProcess {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         status_ = status;
+        signal_group(pid_, SIGKILL);  // what it left behind in its group
       } else if (std::chrono::steady_clock::now() >= deadline) {
         return std::nullopt;
       } else {
@@ -90,8 +78,9 @@ class ChildProcess {
   int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
     signal(SIGTERM);
     if (const auto s = wait(grace)) return *s;
-    signal(SIGKILL);
-    return *wait(std::chrono::milliseconds(5000));
+    signal_group(pid_, SIGKILL);
+    if (const auto s = wait(std::chrono::milliseconds(5000))) return *s;
+    throw std::runtime_error("child " + std::to_string(pid_) + " still there 5 s after SIGKILL");
   }
 
   /// Everything the child printed so far.

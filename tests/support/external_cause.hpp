@@ -68,7 +68,8 @@ struct ExternalCause {
       if (waited > max_wait_s) {
         char text[160];
         std::snprintf(text, sizeof text, "%spid %d waited %.3f s for a CPU (/proc/%d/task/*/schedstat, over %.3f s)",
-                      out.empty() ? "" : "; ", static_cast<int>(pids[i]), waited, static_cast<int>(pids[i]), max_wait_s);
+                      out.empty() ? "" : "; ", static_cast<int>(pids[i]), waited, static_cast<int>(pids[i]),
+                      max_wait_s);
         out += text;
       }
     }

@@ -36,6 +36,7 @@ tt_udp_receive_errors() {
 tt_retry_cause() {
   local before="$1" now
   now="$(tt_udp_receive_errors)"
-  [ "$now" -gt "$before" ] && echo "kernel UDP receive errors +$((now - before)) (/proc/net/snmp InErrors + RcvbufErrors: $before -> $now)"
+  [ "$now" -gt "$before" ] &&
+    echo "kernel UDP receive errors +$((now - before)) (/proc/net/snmp InErrors + RcvbufErrors: $before -> $now)"
   return 0
 }

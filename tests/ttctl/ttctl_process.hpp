@@ -12,11 +12,10 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
+#include "spawn.hpp"
 
 namespace tt::test {
 
@@ -49,24 +48,16 @@ inline Run run_process(std::vector<std::string> args, std::chrono::milliseconds 
   int out_pipe[2];
   int err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe2");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
   const auto start = Clock::now();
-  const int rc = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  pid_t pid = 0;
+  try {
+    pid = spawn_process(args, {}, {.stdout_fd = out_pipe[1], .stderr_fd = err_pipe[1]});
+  } catch (...) {
+    for (const int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
+    throw;
+  }
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
-  if (rc != 0) {
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    throw std::runtime_error("posix_spawn " + args[0] + ": " + std::strerror(rc));
-  }
   Run run;
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   std::string* sinks[2] = {&run.out, &run.err};
@@ -75,7 +66,7 @@ inline Run run_process(std::vector<std::string> args, std::chrono::milliseconds 
   while (open_fds > 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(start + timeout - Clock::now());
     if (left.count() <= 0 && !killed) {
-      ::kill(pid, SIGKILL);
+      signal_group(pid, SIGKILL);
       killed = true;
     }
     if (::poll(fds, 2, 100) < 0) break;
@@ -94,6 +85,8 @@ inline Run run_process(std::vector<std::string> args, std::chrono::milliseconds 
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
+  signal_group(pid, SIGKILL);  // what it left behind in its group
+  forget_process(pid);
   run.elapsed = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
   run.exit_status = (!killed && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
   return run;

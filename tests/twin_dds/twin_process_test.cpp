@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
+#include "temp_file.hpp"
 #include "exit_status.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/kinematics.hpp"
@@ -426,7 +427,8 @@ TEST(TwinProcess, CommandOutsideTheStrokeOrSpeedLimitIsClampedFlaggedAndNeverApp
   // (tension k D = 50 N on a 2 kg plate), a fault of its own, before the clamp could be seen.
   tt::dynamics::Model model = default_model();
   model.mechanism.actuator.speed_max = 0.2;
-  const std::filesystem::path rig = std::filesystem::temp_directory_path() / "tt_twin_dds_test_slow_rig.json";
+  const tt::test::TempFile rig_file("tt_twin_dds_test_slow_rig", ".json");
+  const std::filesystem::path& rig = rig_file.path();
   std::ofstream(rig) << tt::mechanism_to_json(model.mechanism);
   const StartUp start = start_up(model);
   const tt::ActuatorLimits& limits = model.mechanism.actuator;
