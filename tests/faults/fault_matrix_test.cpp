@@ -1,0 +1,226 @@
+// The fault matrix (issue 12 item 7) for the loop's own processes: tt-planner, tt-ik and tt-twin, each
+// SIGKILLed mid-goal and SIGSTOPped for 1 s mid-goal, in the main job's loop (sim time, servo twin, dynamic
+// IK, the deployment's timeouts: the twin's 0.2 s command timeout, the planner's 0.5 s rig timeout, tt-ik's
+// Health lease). The oracle is what the rig and the planner say on the topics, read by the test:
+//  - the rig ends faulted (or holding: a rig that holds after a stream ends at rest), never moving on;
+//  - no command is applied after the rig reported the fault (RigState.last_command_seq stands still);
+//  - the planner aborts the goal, with a reason (when the planner itself is the one that is gone, the rig alone
+//    must catch it);
+//  - the detection times (fault to the rig's fault, fault to the planner's abort) are measured and printed.
+// Each case its own DDS domain, 210..215 (label dds).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <csignal>
+
+#include "child_process.hpp"
+#include "tt/dds/endpoint.hpp"
+#include "tt/dds/participant.hpp"
+#include "tt/dds/wait_loop.hpp"
+#include "tt/msgs/GoalPubSubTypes.h"
+#include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/RigStatePubSubTypes.h"
+#include "tt/msgs/goal_refusal.hpp"
+#include "tt/msgs/topics.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using tt::test::ChildProcess;
+
+enum class Victim { planner, ik, twin };
+enum class Fault { kill, stop_1s };
+
+const char* name(Victim v) { return v == Victim::planner ? "tt-planner" : v == Victim::ik ? "tt-ik" : "tt-twin"; }
+const char* name(Fault f) { return f == Fault::kill ? "SIGKILL" : "SIGSTOP 1 s"; }
+
+double seconds_since(Clock::time_point t0, Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); }
+
+class FaultMatrix : public ::testing::Test {
+ protected:
+  void start(int domain) {
+    env_ = {{"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
+            {"TT_DDS_PROFILE", "tt_local"},
+            {"TT_DOMAIN_ID", std::to_string(domain)},
+            {"TT_TIME_BASE", "sim"},
+            {"TT_MECHANISM_FILE", TT_MECHANISM_FILE}};
+    participant_ = std::make_unique<tt::dds::Participant>(
+        tt::dds::DdsOptions{.profile_file = TT_LOCAL_PROFILE, .profile = "tt_local", .domain_id = domain},
+        "fault-matrix-test");
+    states_.emplace(*participant_, std::string(tt::topics::kRigState));
+    statuses_.emplace(*participant_, std::string(tt::topics::kGoalStatus));
+    goals_.emplace(*participant_, std::string(tt::topics::kGoal));
+    loop_.emplace();
+    loop_->on_data(*states_, [this] {
+      states_->take_all([this](const tt::RigState& s, const auto&) {
+        const auto now = Clock::now();
+        if (s.mode() == tt::RIG_MODE_FAULT && !fault_seen_) {
+          fault_seen_ = now;
+          fault_text_ = s.fault_text();
+          seq_at_fault_ = s.last_command_seq();
+        }
+        if (fault_seen_ && s.last_command_seq() != seq_at_fault_) applied_after_fault_ = true;
+        last_state_ = s;
+        last_state_at_ = now;
+      });
+    });
+    loop_->on_data(*statuses_, [this] {
+      statuses_->take_all([this](const tt::GoalStatus& s, const auto&) {
+        if (s.goal_id() != goal_id_) return;
+        status_ = s;
+        if (s.state() == tt::GOAL_STATE_ABORTED && !aborted_at_) aborted_at_ = Clock::now();
+      });
+    });
+    // The main job's processes with the deployment's defaults; the rig starts enabled.
+    twin_ = spawn("twin", {TT_TWIN, "--actuator", "servo", "--start", "0,0,0.5", "--enabled"});
+    ik_ = spawn("ik", {TT_IK, "--mode", "dynamic"});
+    planner_ = spawn("planner", {TT_PLANNER});
+  }
+
+  std::unique_ptr<ChildProcess> spawn(const std::string& what, std::vector<std::string> args) {
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    return std::make_unique<ChildProcess>(std::move(args), env_,
+                                          std::string(TT_TEST_OUTPUT_DIR) + "/" + test + "-" + what + ".log");
+  }
+
+  void TearDown() override {
+    for (auto* child : {&planner_, &ik_, &twin_})
+      if (*child) (*child)->signal(SIGCONT);
+    loop_.reset();
+    states_.reset();
+    statuses_.reset();
+    goals_.reset();
+    participant_.reset();
+    for (auto* child : {&planner_, &ik_, &twin_})
+      if (*child) (*child)->stop();
+  }
+
+  ChildProcess& process(Victim v) { return v == Victim::planner ? *planner_ : v == Victim::ik ? *ik_ : *twin_; }
+
+  std::string logs() const {
+    return "--- tt-planner\n" + planner_->output() + "--- tt-ik\n" + ik_->output() + "--- tt-twin\n" + twin_->output();
+  }
+
+  /// Sends the eq. 31 circle (30 periods: longer than any case) until the planner takes it.
+  void start_goal() {
+    tt::Goal goal;
+    goal_id_ = "fault-matrix-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    goal.goal_id(goal_id_);
+    goal.kind(tt::GOAL_KIND_CIRCLE_EQ31);
+    goal.radii({0.2, 0.1});
+    goal.height(0.4);
+    goal.period(1.0);
+    goal.number_of_periods(30);
+    goal.centre_xy({0.0, 0.0});
+    ASSERT_TRUE(goals_->wait_for_readers(1, 20s)) << logs();
+    const auto give_up = Clock::now() + 30s;
+    for (;;) {
+      status_.reset();
+      goals_->write(goal);
+      ASSERT_TRUE(loop_->run_until([this] { return status_.has_value(); }, 10s)) << "no answer to the goal\n" << logs();
+      if (!(status_->state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(status_->reason()))) break;
+      ASSERT_LT(Clock::now(), give_up) << "the loop was not ready: " << status_->reason() << "\n" << logs();
+      loop_->run_until([] { return false; }, 200ms);
+    }
+    ASSERT_NE(status_->state(), tt::GOAL_STATE_REJECTED) << status_->reason();
+    // Mid-goal at full speed: a tenth of the goal is past its lead-in and phase ramp (about 3 of its 30 periods).
+    ASSERT_TRUE(loop_->run_until(
+        [this] { return status_ && status_->state() == tt::GOAL_STATE_EXECUTING && status_->progress() >= 0.1; }, 30s))
+        << logs();
+    ASSERT_EQ(status_->state(), tt::GOAL_STATE_EXECUTING) << status_->reason() << "\n" << logs();
+    ASSERT_FALSE(fault_seen_) << "the rig faulted before the fault was injected: " << fault_text_ << "\n" << logs();
+    ASSERT_TRUE(last_state_ && last_state_->mode() == tt::RIG_MODE_ENABLED);
+  }
+
+  void run_case(int domain, Victim victim, Fault fault) {
+    start(domain);
+    ASSERT_NO_FATAL_FAILURE(start_goal());
+    const auto injected = Clock::now();
+    ChildProcess& p = process(victim);
+    if (fault == Fault::kill) {
+      p.signal(SIGKILL);
+    } else {
+      p.signal(SIGSTOP);
+      loop_->run_until([] { return false; }, 1s);
+      p.signal(SIGCONT);
+    }
+    // Long enough for every timeout on the way (rig 0.2 s, planner 0.5 s, tt-ik's Health 3 x 2 s) and then some.
+    const bool planner_gone = victim == Victim::planner && fault == Fault::kill;
+    const bool rig_gone = victim == Victim::twin && fault == Fault::kill;
+    loop_->run_until([&] { return (planner_gone || aborted_at_) && (rig_gone || fault_seen_); }, 10s);
+    // Anything the rig applies or moves on late shows in the next second.
+    const std::optional<tt::RigState> settled = last_state_;
+    loop_->run_until([] { return false; }, 1s);
+
+    const double rig_s = fault_seen_ ? seconds_since(injected, *fault_seen_) : -1.0;
+    const double abort_s = aborted_at_ ? seconds_since(injected, *aborted_at_) : -1.0;
+    std::printf("FAULT MATRIX: %s %s mid-goal: rig fault after %.3f s (%s), planner abort after %.3f s (%s)\n",
+                name(victim), name(fault), rig_s, fault_seen_ ? fault_text_.c_str() : "none",
+                abort_s, aborted_at_ ? status_->reason().c_str() : "none");
+    RecordProperty("rig_fault_s", std::to_string(rig_s));
+    RecordProperty("planner_abort_s", std::to_string(abort_s));
+
+    if (!planner_gone) {
+      ASSERT_TRUE(aborted_at_) << "the planner did not abort the goal (last: "
+                               << (status_ ? std::to_string(static_cast<int>(status_->state())) : "none") << ")\n"
+                               << logs();
+      EXPECT_FALSE(status_->reason().empty());
+    }
+    if (!rig_gone) {
+      ASSERT_TRUE(last_state_) << logs();
+      // The rig's state keeps coming (the twin answers at least its heartbeat) and it stands: faulted, or
+      // holding still.
+      EXPECT_LT(seconds_since(*last_state_at_, Clock::now()), 0.5) << "the rig went silent\n" << logs();
+      // Holding: over that last second neither a new command nor a change of length (the twin's clock stands
+      // still in sim time while no command comes, so a held rig's state does not change).
+      const bool faulted = last_state_->mode() == tt::RIG_MODE_FAULT;
+      ASSERT_TRUE(settled);
+      double moved = 0.0;
+      for (int i = 0; i < 3; ++i)
+        moved = std::max(moved, std::abs(last_state_->length_measured()[i] - settled->length_measured()[i]));
+      const bool held = last_state_->last_command_seq() == settled->last_command_seq() && moved < 1e-9;
+      EXPECT_TRUE(faulted || held) << "the rig neither faulted nor holds: mode " << static_cast<int>(last_state_->mode())
+                                   << ", moved " << moved << " m in the last second\n"
+                                   << logs();
+      EXPECT_FALSE(applied_after_fault_) << "a command was applied after the fault (seq " << seq_at_fault_ << " -> "
+                                         << last_state_->last_command_seq() << ")";
+    }
+    if (planner_gone) {
+      ASSERT_TRUE(fault_seen_) << "with the planner gone the rig must catch the stopped stream\n" << logs();
+    }
+  }
+
+  std::map<std::string, std::string> env_;
+  std::unique_ptr<ChildProcess> twin_, ik_, planner_;
+  std::unique_ptr<tt::dds::Participant> participant_;
+  std::optional<tt::dds::Reader<tt::RigStatePubSubType>> states_;
+  std::optional<tt::dds::Reader<tt::GoalStatusPubSubType>> statuses_;
+  std::optional<tt::dds::Writer<tt::GoalPubSubType>> goals_;
+  std::optional<tt::dds::WaitLoop> loop_;
+  std::string goal_id_;
+  std::optional<tt::GoalStatus> status_;
+  std::optional<tt::RigState> last_state_;
+  std::optional<Clock::time_point> last_state_at_, fault_seen_, aborted_at_;
+  std::string fault_text_;
+  std::uint64_t seq_at_fault_{0};
+  bool applied_after_fault_{false};
+};
+
+TEST_F(FaultMatrix, PlannerKilledMidGoal) { run_case(210, Victim::planner, Fault::kill); }
+TEST_F(FaultMatrix, PlannerStoppedOneSecondMidGoal) { run_case(211, Victim::planner, Fault::stop_1s); }
+TEST_F(FaultMatrix, IkKilledMidGoal) { run_case(212, Victim::ik, Fault::kill); }
+TEST_F(FaultMatrix, IkStoppedOneSecondMidGoal) { run_case(213, Victim::ik, Fault::stop_1s); }
+TEST_F(FaultMatrix, TwinKilledMidGoal) { run_case(214, Victim::twin, Fault::kill); }
+TEST_F(FaultMatrix, TwinStoppedOneSecondMidGoal) { run_case(215, Victim::twin, Fault::stop_1s); }
+
+}  // namespace
