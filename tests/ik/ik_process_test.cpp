@@ -212,6 +212,7 @@ TEST(IkProcess, CommandsAlongASmoothPathEqualTheCoresOfflineAnswer) {
   // Acceptances are reported sparsely: the start of the goal and every 0.2 s of stamps, not 300 times.
   int reported = 0;
   for (const auto& [seq, s] : ik.statuses) reported += s.accepted() ? 1 : 0;
+  EXPECT_GE(reported, 1) << "not even the start of the goal was reported";
   EXPECT_LE(reported, 10);
   EXPECT_TRUE(exited_with(ik.child().stop(), 0)) << ik.child().output();
 }
