@@ -23,6 +23,7 @@
 #include <csignal>
 
 #include "child_process.hpp"
+#include "external_cause.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
 #include "tt/dds/wait_loop.hpp"
@@ -93,7 +94,9 @@ class FaultMatrix : public ::testing::Test {
                                           std::string(TT_TEST_OUTPUT_DIR) + "/" + test + "-" + what + ".log");
   }
 
-  void TearDown() override {
+  void TearDown() override { stop_all(); }
+
+  void stop_all() {
     for (auto* child : {&planner_, &ik_, &twin_})
       if (*child) (*child)->signal(SIGCONT);
     loop_.reset();
@@ -103,6 +106,17 @@ class FaultMatrix : public ::testing::Test {
     participant_.reset();
     for (auto* child : {&planner_, &ik_, &twin_})
       if (*child) (*child)->stop();
+    planner_.reset();
+    ik_.reset();
+    twin_.reset();
+    status_.reset();
+    last_state_.reset();
+    last_state_at_.reset();
+    fault_seen_.reset();
+    aborted_at_.reset();
+    fault_text_.clear();
+    seq_at_fault_ = 0;
+    applied_after_fault_ = false;
   }
 
   ChildProcess& process(Victim v) { return v == Victim::planner ? *planner_ : v == Victim::ik ? *ik_ : *twin_; }
@@ -111,8 +125,9 @@ class FaultMatrix : public ::testing::Test {
     return "--- tt-planner\n" + planner_->output() + "--- tt-ik\n" + ik_->output() + "--- tt-twin\n" + twin_->output();
   }
 
-  /// Sends the eq. 31 circle (30 periods: longer than any case) until the planner takes it.
-  void start_goal() {
+  /// Sends the eq. 31 circle (30 periods: longer than any case) until the planner takes it, and runs it to
+  /// mid-goal. `early` says why not when the goal ended or the rig faulted before that.
+  void start_goal(std::string& early) {
     tt::Goal goal;
     goal_id_ = "fault-matrix-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name());
     goal.goal_id(goal_id_);
@@ -134,17 +149,43 @@ class FaultMatrix : public ::testing::Test {
     }
     ASSERT_NE(status_->state(), tt::GOAL_STATE_REJECTED) << status_->reason();
     // Mid-goal at full speed: a tenth of the goal is past its lead-in and phase ramp (about 3 of its 30 periods).
-    ASSERT_TRUE(loop_->run_until(
-        [this] { return status_ && status_->state() == tt::GOAL_STATE_EXECUTING && status_->progress() >= 0.1; }, 30s))
-        << logs();
-    ASSERT_EQ(status_->state(), tt::GOAL_STATE_EXECUTING) << status_->reason() << "\n" << logs();
-    ASSERT_FALSE(fault_seen_) << "the rig faulted before the fault was injected: " << fault_text_ << "\n" << logs();
+    const bool mid_goal = loop_->run_until(
+        [this] {
+          return fault_seen_ || (status_ && status_->state() != tt::GOAL_STATE_EXECUTING &&
+                                 status_->state() != tt::GOAL_STATE_ACCEPTED) ||
+                 (status_ && status_->state() == tt::GOAL_STATE_EXECUTING && status_->progress() >= 0.1);
+        },
+        30s);
+    if (fault_seen_) {
+      early = "the rig faulted (" + fault_text_ + ")";
+      return;
+    }
+    ASSERT_TRUE(mid_goal) << "the goal did not get a tenth of the way in 30 s\n" << logs();
+    if (status_->state() != tt::GOAL_STATE_EXECUTING) {
+      early = "the goal ended (" + status_->reason() + ")";
+      return;
+    }
     ASSERT_TRUE(last_state_ && last_state_->mode() == tt::RIG_MODE_ENABLED);
   }
 
   void run_case(int domain, Victim victim, Fault fault) {
-    start(domain);
-    ASSERT_NO_FATAL_FAILURE(start_goal());
+    // The loop must be mid-goal and sound when the fault is injected. Ending or faulting before that fails the
+    // test, unless the test saw a cause outside the project meanwhile: the kernel dropped UDP datagrams, or one
+    // of the processes waited longer than the rig's command timeout (0.2 s) for a CPU. Then, once, the case is
+    // run again, saying so (`RETRY:`).
+    for (int attempt = 1;; ++attempt) {
+      start(domain);
+      const tt::test::ExternalCause cause({twin_->pid(), ik_->pid(), planner_->pid(), ::getpid()});
+      std::string early;
+      ASSERT_NO_FATAL_FAILURE(start_goal(early));
+      if (early.empty()) break;
+      const std::string evidence = cause.evidence(0.2);
+      ASSERT_FALSE(evidence.empty() || attempt == 2)
+          << early << " before the fault was injected, and no cause outside the project was seen"
+          << (evidence.empty() ? "" : " (second attempt)") << ": " << evidence << "\n" << logs();
+      std::printf("RETRY: %s before the fault was injected: %s\n", early.c_str(), evidence.c_str());
+      stop_all();
+    }
     const auto injected = Clock::now();
     ChildProcess& p = process(victim);
     if (fault == Fault::kill) {
