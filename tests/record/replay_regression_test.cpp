@@ -323,8 +323,11 @@ TEST_P(ReplayIntoTwin, StatesEqualTheRecordedStatesAtAnyRate) {
   EXPECT_TRUE(states.equal()) << states.report() << "\n" << run.log;
   EXPECT_EQ(states.compared, recorded().commands.size());
   EXPECT_TRUE(truths.equal()) << truths.report();
-  // Best effort, but on the loopback nearly every truth arrives; far fewer means the test compared nothing.
-  EXPECT_GT(truths.compared, recorded().commands.size() / 2) << truths.report();
+  std::printf("%s: %zu states and %zu truths compared, of %zu commands\n", GetParam().name.c_str(), states.compared,
+              truths.compared, recorded().commands.size());
+  // Best effort, but on the loopback every truth arrived in 6 of 6 runs (586 of 586, each pacing twice); up to
+  // 10 % may go missing (tt-mission's margin), more means the comparison saw too little.
+  EXPECT_GE(truths.compared, recorded().commands.size() * 9 / 10) << truths.report();
 }
 
 INSTANTIATE_TEST_SUITE_P(Pacings, ReplayIntoTwin, ::testing::Values(kRate1, kRateHalf, kLockstep),
