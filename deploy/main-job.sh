@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job: on a fresh machine, install, build, and run the simulated rig doing the paper's trajectories
 # end to end over DDS (planner -> IK -> twin, `local` profile, sim time): the eq. 31 circle for three periods,
-# then the eq. 32 line, first with the quasi-static IK for comparison, then with the dynamic feed-forward.
+# then the eq. 32 line, first with the quasi-static IK for comparison, then with the dynamic feed-forward; and the
+# same goals through the hardware path (tt-bridge and tt-rig-emulator, the hydraulic test rig, wall clock: the
+# emulator runs in real time), so that summary.json's `rigs` section shows both paths side by side.
 # Prints the summary; its path is the last line.
 #   --hydraulic   also run the hydraulic twin (summary-hydraulic.json)
 set -euo pipefail
@@ -10,7 +12,7 @@ hydraulic=0
 for arg in "$@"; do
   case "$arg" in
     --hydraulic) hydraulic=1 ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "main-job: unknown option $arg" >&2; exit 2 ;;
   esac
 done
@@ -19,7 +21,7 @@ build="$("$root/deploy/build.sh")"
 out="${TT_OUT_DIR:-$root/out}"
 mkdir -p "$out"
 cd "$out"
-rm -f summary.json summary-quasistatic.json
+rm -f summary.json summary-quasistatic.json summary-bridge.json
 
 # DDS stays on this host: the local profile whitelists 127.0.0.1; where the machine allows it, a network
 # namespace with only loopback up is a second guard.
@@ -35,6 +37,9 @@ launch() {
 }
 
 status=0
+# The hardware path first (wall clock, about 20 s): the main run reads its summary for the rigs section.
+launch "$root/deploy/deployments/bridge-main-job.json" >bridge.log 2>&1 || {
+  echo "main-job: the hardware-path run failed (see $out/bridge.log)" >&2; status=1; }
 launch "$root/deploy/deployments/main-job-quasistatic.json" >quasistatic.log 2>&1 || {
   echo "main-job: the quasi-static comparison run failed (see $out/quasistatic.log)" >&2; status=1; }
 if [ $hydraulic -eq 1 ]; then
@@ -44,7 +49,7 @@ if [ $hydraulic -eq 1 ]; then
 fi
 launch "$root/deploy/deployments/main-job.json" >main-job.log 2>&1 || {
   echo "main-job: the main run failed (see $out/main-job.log)" >&2; status=1; }
-bash "$root/tests/dds/clean_shm.sh" 17 18 19 >/dev/null  # shared-memory files a killed participant left
+bash "$root/tests/dds/clean_shm.sh" 17 18 19 21 >/dev/null  # shared-memory files a killed participant left
 
 # The mission's own printout, then the summary's path last.
 # (its log lines, stamped, are in main-job.log; what it prints for people is not)

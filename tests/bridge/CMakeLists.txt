@@ -34,9 +34,11 @@ add_dependencies(tt_bridge_truth_test tt-rig-emulator tt-bridge)
 tt_warnings(tt_bridge_truth_test)
 gtest_discover_tests(tt_bridge_truth_test PROPERTIES LABELS dds FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 60)
 
-# The swap: both deployments, eq. 31 through each, centroid estimates compared (dds, slow).
+# The swap: both deployments, eq. 31 through each; truth against truth, estimate against estimate, each path
+# against its own truth (dds, slow).
 add_executable(tt_bridge_swap_test swap_test.cpp)
-target_link_libraries(tt_bridge_swap_test PRIVATE tt::dds tt::core tt::test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(tt_bridge_swap_test PRIVATE tt::dds tt::core tt::mission_scorecard tt::test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
 target_compile_definitions(tt_bridge_swap_test PRIVATE
   "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""
   "TT_DEPLOYMENTS=\"${PROJECT_SOURCE_DIR}/deploy/deployments\""
@@ -52,7 +54,7 @@ tt_warnings(tt_bridge_swap_test)
 add_test(NAME Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection
          COMMAND tt_bridge_swap_test --gtest_filter=Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection)
 set_tests_properties(Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection PROPERTIES LABELS unit)
-foreach(swap_test Eq31CentroidOfTheBridgeAgreesWithTheTwins EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset
+foreach(swap_test Eq31BothPathsTrackTheSamePathAndAgree EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset
                   SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal)
   add_test(NAME Swap.${swap_test} COMMAND tt_bridge_swap_test --gtest_filter=Swap.${swap_test})
   set_tests_properties(Swap.${swap_test} PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120

@@ -1,15 +1,10 @@
 // The swap (DESIGN.md §4): deploy/deployments/bridge.json differs from twin.json only in its rig section, and the
 // same planner and IK binaries run the eq. 31 goal through either rig. The processes are started exactly as the
-// deployment files list them (on test domains 108 and 109), the goal is sent with ttctl, and the centroid each
-// rig estimates is compared along the goal. Labels dds, slow (two 7 s goals in wall time).
-//
-// Bound: the twin runs servo actuators (k_a = 1e5 N/m), the emulator the hydraulic cylinder with its valve and
-// position loop, and each is compensated by tt-ik for its own model; both track the same setpoints, so their
-// estimates differ by the sum of their tracking errors, sampled at different instants. Measured on this
-// machine (load average 7..9 from parallel builds): each twin estimate is within 1.7..5.3 mm of a bridge estimate
-// taken within +-25 ms of the same goal time; at exactly the same goal time max 2.2..6.7 mm, rms 0.4..1.5 mm.
-// The test allows 10 mm within +-25 ms (a few ms of scheduling delay shift a path along the circle by 1.5 mm
-// per ms; a disagreement about the centroid does not go away with the window).
+// deployment files list them (on test domains 108 and 109), the goal is sent with ttctl, and the two paths are
+// compared like with like: each rig's truth (tt/twin/truth: tt-twin's, or the test rig tt-rig-emulator's) against
+// the other's at the same goal time, each rig's pose estimate (RigState) against the other's, and each path
+// against its own truth (the tracking error and the estimate's error, scored by tt-mission's scorecard). Labels
+// dds, slow (two 7 s goals in wall time). The bounds are above Eq31BothPathsTrackTheSamePathAndAgree.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,7 +20,10 @@
 #include <spdlog/spdlog.h>
 
 #include "rig_peer.hpp"
+#include "scorecard.hpp"
 #include "tt/core/mechanism.hpp"
+#include "tt/msgs/SetpointPubSubTypes.h"
+#include "tt/msgs/TwinTruthPubSubTypes.h"
 
 using namespace std::chrono_literals;
 using nlohmann::json;
@@ -34,25 +32,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kAgreementBound = 0.010;  // [m]
-constexpr double kTimeWindow = 0.025;      // [s]
-
 json load(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
 }
 
+tt::Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
 struct Trace {
-  std::vector<std::pair<double, tt::Vec3>> r;  // (t since goal start [s], centroid estimate)
+  /// (goal time: t since the goal's start stamp [s], centroid): the rig's truth and its pose estimate.
+  std::vector<std::pair<double, tt::Vec3>> truth;
+  std::vector<std::pair<double, tt::Vec3>> estimate;
+  double scored_from{0.0};  ///< goal time of the first scored setpoint (the periods start) [s]
+  tt::mission::TrajectoryScore score;  ///< the path against its own truth, as the main job scores it
   double duration{0.0};
   std::string final_state;
   std::string reason;  ///< of the last status
-  /// tt-ik restarted the feed-forward at rest mid-goal because the setpoint stream had a gap (planner or IK
-  /// starved for more than its --max-gap): the command path then is no longer the goal's, on either rig.
-  bool setpoints_starved{false};
-  /// The rig process itself fell behind real time: tt-twin logged skipped ticks, or the emulated controller's
-  /// host watchdog saw tt-bridge silent for 0.1 s.
-  bool rig_starved{false};
 };
 
 /// The processes of a deployment, started as the file lists them (rig first) on a test domain; stopped in
@@ -145,41 +140,87 @@ void enable(RigPeer& peer, const std::string& what) {
     throw std::runtime_error(what + ": the rig did not enable");
 }
 
-/// Runs the deployment, enables the rig, runs the eq. 31 goal and returns the rig's centroid estimates.
+/// Runs the deployment, enables the rig, runs the eq. 31 goal (3 periods of 1 s) and returns what the rig did.
 Trace run_eq31(const fs::path& deployment_file, int domain) {
   Stack stack(deployment_file, domain);
   RigPeer peer(domain);
+  tt::dds::Participant participant(tt::test::dds_options(domain), "swap-test");
+  tt::dds::Reader<tt::TwinTruthPubSubType> truths(participant, std::string(tt::topics::kTwinTruth));
+  tt::dds::Reader<tt::SetpointPubSubType> setpoints(participant, std::string(tt::topics::kSetpoint));
+  tt::dds::Reader<tt::ActuatorCommandPubSubType> commands(participant, std::string(tt::topics::kActuatorCommand));
   enable(peer, deployment_file.string());
-  std::vector<std::pair<std::int64_t, tt::Vec3>> states;
+  tt::mission::TrajectoryRecorder recorder("eq31");
+  std::map<std::int64_t, tt::Vec3> truth_by_stamp;
+  std::map<std::int64_t, tt::Vec3> estimate_by_stamp;
+  std::int64_t first_scored_ns = -1;
+  const auto drain = [&] {
+    truths.take_all([&](const tt::TwinTruth& t, const auto&) {
+      truth_by_stamp[t.header().stamp_ns()] = vec(t.position_base());
+      recorder.add_truth(t.header().stamp_ns(), t.position_base(), t.actuator_force(), t.cable_tension());
+    });
+    setpoints.take_all([&](const tt::Setpoint& sp, const auto&) {
+      if (sp.scored() && first_scored_ns < 0) first_scored_ns = sp.header().stamp_ns();
+      recorder.add_setpoint(sp.header().stamp_ns(), sp.position_base(), sp.velocity_base(), sp.acceleration_base(),
+                            sp.scored());
+    });
+    commands.take_all([&](const tt::ActuatorCommand& c, const auto&) {
+      recorder.add_command(c.header().stamp_ns(), c.length_commanded(), c.length_rate_commanded());
+    });
+  };
   const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal");
   const auto deadline = std::chrono::steady_clock::now() + 40s;
   while (goal->running() && std::chrono::steady_clock::now() < deadline) {
     (void)peer.wait_for(
         [&](const tt::RigState& s) {
-          if (s.pose_valid())
-            states.emplace_back(s.header().stamp_ns(), tt::Vec3(s.position_estimate_base()[0],
-                                                                s.position_estimate_base()[1],
-                                                                s.position_estimate_base()[2]));
+          recorder.add_state(s.header().stamp_ns(), s.length_measured(), s.position_estimate_base(), s.pose_valid());
+          if (s.pose_valid()) estimate_by_stamp[s.header().stamp_ns()] = vec(s.position_estimate_base());
           return false;
         },
-        50ms);
+        20ms);
+    drain();
   }
+  std::this_thread::sleep_for(100ms);  // the goal's last truth samples
+  drain();
   Trace trace;
   std::int64_t start_ns = 0;
   parse_goal(goal->output(), trace, start_ns);
-  trace.setpoints_starved = stack.process("ik").output().find("feed-forward started at rest (gap of") != std::string::npos;
-  trace.rig_starved = trace.reason.find("host watchdog") != std::string::npos ||
-                      (stack.has_process("twin") &&
-                       stack.process("twin").output().find("integration slower than real time") != std::string::npos);
-  for (const auto& [stamp, r] : states) {
-    const double t = static_cast<double>(stamp - start_ns) * 1e-9;
-    if (t >= 0.0 && t <= trace.duration) trace.r.emplace_back(t, r);
-  }
+  trace.score = recorder.score(1.0);
+  // The path is a function of the time since the goal's start stamp (the planner's), on both rigs.
+  const auto goal_time = [&](std::int64_t stamp) { return 1e-9 * static_cast<double>(stamp - start_ns); };
+  trace.scored_from = goal_time(first_scored_ns);
+  for (const auto& [stamp, r] : truth_by_stamp)
+    if (start_ns > 0 && stamp >= start_ns) trace.truth.emplace_back(goal_time(stamp), r);
+  for (const auto& [stamp, r] : estimate_by_stamp)
+    if (start_ns > 0 && stamp >= start_ns) trace.estimate.emplace_back(goal_time(stamp), r);
   // Kept beside the logs for a look when the comparison fails.
   std::ofstream csv(tt::test::log_path(stack.name() + "-centroid").replace_extension(".csv"));
-  csv << "t,x,y,z\n";
-  for (const auto& [t, r] : trace.r) csv << t << ',' << r[0] << ',' << r[1] << ',' << r[2] << '\n';
+  csv << "series,t,x,y,z\n";
+  for (const auto* series : {&trace.truth, &trace.estimate})
+    for (const auto& [t, r] : *series)
+      csv << (series == &trace.truth ? "truth" : "estimate") << ',' << t << ',' << r[0] << ',' << r[1] << ',' << r[2]
+          << '\n';
   return trace;
+}
+
+/// The largest distance between `a` and `b` at the same goal time over [from, to]: each sample of `a` against `b`
+/// interpolated linearly between its two samples around that time (at most 10 ms apart; else not compared).
+/// `compared` counts the samples compared.
+double worst_disagreement(const std::vector<std::pair<double, tt::Vec3>>& a,
+                          const std::vector<std::pair<double, tt::Vec3>>& b, double from, double to, int& compared) {
+  double worst = 0.0;
+  compared = 0;
+  for (const auto& [t, r] : a) {
+    if (t < from || t > to) continue;
+    const auto after =
+        std::lower_bound(b.begin(), b.end(), t, [](const auto& sample, double x) { return sample.first < x; });
+    if (after == b.end() || after == b.begin()) continue;
+    const auto before = std::prev(after);
+    if (after->first - before->first > 0.010) continue;
+    const double w = (t - before->first) / (after->first - before->first);
+    worst = std::max(worst, (r - ((1.0 - w) * before->second + w * after->second)).norm());
+    ++compared;
+  }
+  return worst;
 }
 
 }  // namespace
@@ -196,67 +237,56 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
   EXPECT_EQ(twin, bridge) << "everything but the rig (and the deployment's name and text) must be the same";
 }
 
-/// run_eq31, again (at most 3 runs) when a goal that did not succeed was starved of CPU, upstream of the rig or
-/// in it, as its processes logged: a rig's command stream stalled past its timeout; tt-ik restarted the
-/// feed-forward at rest after a gap in the setpoints (which on a 1 Hz circle leaves the platform ringing at its
-/// 4-8 Hz modes until a cable goes slack: here 2.6 s after a restart 1.6 s into the goal); tt-twin skipped
-/// ticks (it then integrates a stale command over them: slack 0.4 s later, seen once); or the emulated
-/// controller's host watchdog saw tt-bridge silent for 0.1 s. On this host, loaded by parallel builds, any
-/// process can be starved for 0.1..0.2 s; the rules that then fault the rig are working, and the run says
-/// nothing about how the rigs agree. A goal that succeeded, whatever its agreement, and any other abort are
-/// returned as they are.
-Trace run_eq31_unstarved(const fs::path& deployment_file, int domain) {
-  Trace trace;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    trace = run_eq31(deployment_file, domain);
-    if (trace.final_state == "succeeded") break;
-    const bool stalled = trace.reason.find("no command for") != std::string::npos;
-    if (!stalled && !trace.setpoints_starved && !trace.rig_starved) break;
-    spdlog::warn("{}: goal {} after CPU starvation ({}; {}); running it again", deployment_file.string(),
-                 trace.final_state,
-                 stalled                    ? "command stream stalled"
-                 : trace.setpoints_starved ? "tt-ik restarted the feed-forward after a setpoint gap"
-                                           : "the rig process fell behind real time",
-                 trace.reason);
-  }
-  return trace;
-}
+// Bounds, from the worst figures this test measured in 9 runs on this 2-core machine shared with other builds
+// (load average 9.6..11.5; bridge.json's SCHED_FIFO in force, tt-twin, tt-ik and tt-planner at normal priority),
+// each about twice to three times the worst (the run with 2.17 mm on the bridge and the one with 762 twin samples
+// were starved runs: the command stream up to 100 ms late, tt-twin behind real time):
+constexpr double kTwinTrackingBound = 0.0010;      // [m] servo twin, truth vs path: worst 0.30 mm (starved), else 0.08
+constexpr double kBridgeTrackingBound = 0.0010;    // [m] hydraulic emulator, truth vs path: worst 0.25 mm
+constexpr double kTruthAgreementBound = 0.0010;    // [m] truth vs truth at the same goal time: worst 0.37 mm
+constexpr double kEstimateErrorBound = 0.025;      // [m] each rig's estimate vs its own truth: worst 18.3 mm (the
+                                                   // quasi-static estimate; the platform sways off A = I)
+constexpr double kEstimateAgreementBound = 0.005;  // [m] estimate vs estimate at the same goal time: worst 1.9 mm
+constexpr std::size_t kSamplesMin = 500;           // of 1000 at 500 Hz over 2 s; worst 762 (tt-twin starved)
 
-TEST(Swap, Eq31CentroidOfTheBridgeAgreesWithTheTwins) {
-  const Trace twin = run_eq31_unstarved(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
-  const Trace bridge = run_eq31_unstarved(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
+TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
+  const Trace twin = run_eq31(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
+  const Trace bridge = run_eq31(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
   ASSERT_EQ(twin.final_state, "succeeded") << twin.reason;
   ASSERT_EQ(bridge.final_state, "succeeded") << bridge.reason;
-  ASSERT_GT(twin.r.size(), 1000U);
-  ASSERT_GT(bridge.r.size(), 1000U);
   // The same planner plans the same goal; its lead-in starts at each rig's estimate (um apart).
   EXPECT_NEAR(twin.duration, bridge.duration, 1e-3);
-  // Each twin sample against the bridge's estimates within +-kTimeWindow of the same goal time: both run in
-  // wall time on a loaded two-core machine, where a process delayed by a few ms shifts its whole path along
-  // the circle (1.5 mm per ms at eq. 31's speed) without the rigs disagreeing about where the centroid went.
-  double worst = 0.0;
-  double worst_same_time = 0.0;
-  double sum_sq = 0.0;
-  int n = 0;
-  for (const auto& [t, r_twin] : twin.r) {
-    const auto lo = std::lower_bound(bridge.r.begin(), bridge.r.end(), t - kTimeWindow,
-                                     [](const auto& sample, double x) { return sample.first < x; });
-    const auto at = std::lower_bound(bridge.r.begin(), bridge.r.end(), t,
-                                     [](const auto& sample, double x) { return sample.first < x; });
-    if (lo == bridge.r.end() || at == bridge.r.end() || std::abs(at->first - t) > 0.005) continue;
-    double nearest = (at->second - r_twin).norm();
-    worst_same_time = std::max(worst_same_time, nearest);
-    sum_sq += nearest * nearest;
-    for (auto it = lo; it != bridge.r.end() && it->first <= t + kTimeWindow; ++it)
-      nearest = std::min(nearest, (it->second - r_twin).norm());
-    worst = std::max(worst, nearest);
-    ++n;
+  // Each path against its own truth, over periods 2 and 3 (500 Hz: 1000 truth samples and states each).
+  // Neither goal is run again whatever happened: a run is judged as measured.
+  for (const Trace* t : {&twin, &bridge}) {
+    EXPECT_GT(t->score.samples, kSamplesMin) << (t == &twin ? "twin" : "bridge");
+    EXPECT_GT(t->score.estimate_error_m.count, kSamplesMin) << (t == &twin ? "twin" : "bridge");
   }
-  ASSERT_GT(n, 1000);
-  spdlog::info("eq. 31, bridge vs twin centroid estimate over {} samples: max {:.2f} mm within +-{:.0f} ms; at the "
-               "same goal time max {:.2f} mm, rms {:.2f} mm",
-               n, worst * 1e3, kTimeWindow * 1e3, worst_same_time * 1e3, std::sqrt(sum_sq / n) * 1e3);
-  EXPECT_LT(worst, kAgreementBound);
+  spdlog::info("eq. 31 against its own truth: tracking max twin {:.3f} mm, bridge {:.3f} mm; pose estimate max twin "
+               "{:.2f} mm, bridge {:.2f} mm; following error's change over a period p99/max twin {:.3f}/{:.3f} mm, "
+               "bridge {:.3f}/{:.3f} mm",
+               twin.score.max_error_m * 1e3, bridge.score.max_error_m * 1e3, twin.score.estimate_error_m.max * 1e3,
+               bridge.score.estimate_error_m.max * 1e3, twin.score.following_error_change_m.p99 * 1e3,
+               twin.score.following_error_change_m.max * 1e3, bridge.score.following_error_change_m.p99 * 1e3,
+               bridge.score.following_error_change_m.max * 1e3);
+  EXPECT_LT(twin.score.max_error_m, kTwinTrackingBound);
+  EXPECT_LT(bridge.score.max_error_m, kBridgeTrackingBound);
+  EXPECT_LT(twin.score.estimate_error_m.max, kEstimateErrorBound);
+  EXPECT_LT(bridge.score.estimate_error_m.max, kEstimateErrorBound);
+  // Like with like, at the same goal time: truth against truth, estimate against estimate.
+  int truths = 0;
+  int estimates = 0;
+  // Periods 2 and 3, as scored above.
+  const double from = twin.scored_from + 1.0;
+  const double truth_gap = worst_disagreement(twin.truth, bridge.truth, from, from + 2.0, truths);
+  const double estimate_gap = worst_disagreement(twin.estimate, bridge.estimate, from, from + 2.0, estimates);
+  spdlog::info("eq. 31, twin vs bridge at the same goal time: truth max {:.3f} mm over {} samples, estimate max {:.2f} "
+               "mm over {} samples",
+               truth_gap * 1e3, truths, estimate_gap * 1e3, estimates);
+  EXPECT_GT(truths, static_cast<int>(kSamplesMin));
+  EXPECT_GT(estimates, static_cast<int>(kSamplesMin));
+  EXPECT_LT(truth_gap, kTruthAgreementBound);
+  EXPECT_LT(estimate_gap, kEstimateAgreementBound);
 }
 
 TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
@@ -298,48 +328,39 @@ TEST(Swap, EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset) {
 TEST(Swap, SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal) {
   // Spring 0 breaks 4 s after the emulator started: within the 6.8 s eq. 31 goal, which starts 0.5..3 s after
   // the processes do. The actuators are moving fast there, so only the moving check (the measured forces
-  // against tt-ik's feed-forward) can see it. A run whose rig faulted before the break for another cause (a
-  // command stream starved on this loaded host: the command timeout) says nothing about the check; it is run
-  // again, at most 3 times.
+  // against tt-ik's feed-forward) can see it. Run once: a rig that faulted before the break fails the test,
+  // with its cause.
   constexpr double kBreakAt = 4.0;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const auto t0 = std::chrono::steady_clock::now();
-    Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@4"});
-    RigPeer peer(144);
-    enable(peer, "bridge.json");
-    const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
-    ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
-    ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kBreakAt - 0.5)
-        << "start-up too slow for a mid-goal break";
-    std::optional<tt::RigState> before;
-    const auto fault = peer.wait_for(
-        [&](const tt::RigState& s) {
-          if (s.mode() != tt::RIG_MODE_FAULT) before = s;
-          return s.mode() == tt::RIG_MODE_FAULT;
-        },
-        15s);
-    const auto arrived = std::chrono::system_clock::now();
-    ASSERT_TRUE(fault) << stack.rig_process(1).output();
-    const auto broken = tt::test::logged_at(stack.rig_process(0), "fault injected");
-    if (!broken && (fault->fault_flags() & tt::RIG_FAULT_FORCE_LIMIT) == 0) {
-      spdlog::warn("rig faulted before the spring broke ({}); running it again", fault->fault_text());
-      continue;
-    }
-    ASSERT_TRUE(broken) << stack.rig_process(0).output();
-    const double detected = tt::test::seconds_between(*broken, arrived);
-    spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
-    EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
-    EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
-    ASSERT_TRUE(before);
-    const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
-                        before->length_rate_measured()[2]);
-    EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
-    EXPECT_GT(detected, 0.1 - 0.01);
-    EXPECT_LT(detected, 0.1 + 0.5);
-    const std::optional<int> status = goal->wait(10s);
-    ASSERT_TRUE(status);
-    EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
-    return;
-  }
-  FAIL() << "the rig faulted before the spring broke in 3 runs";
+  const auto t0 = std::chrono::steady_clock::now();
+  Stack stack(fs::path(TT_DEPLOYMENTS) / "bridge.json", 144, {"--fault", "break:0@4"});
+  RigPeer peer(144);
+  enable(peer, "bridge.json");
+  const std::unique_ptr<tt::test::ChildProcess> goal = stack.send_eq31("goal-spring");
+  ASSERT_NE(goal->output().find("\"executing\""), std::string::npos) << goal->output();
+  ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kBreakAt - 0.5)
+      << "start-up too slow for a mid-goal break";
+  std::optional<tt::RigState> before;
+  const auto fault = peer.wait_for(
+      [&](const tt::RigState& s) {
+        if (s.mode() != tt::RIG_MODE_FAULT) before = s;
+        return s.mode() == tt::RIG_MODE_FAULT;
+      },
+      15s);
+  const auto arrived = std::chrono::system_clock::now();
+  ASSERT_TRUE(fault) << stack.rig_process(1).output();
+  const auto broken = tt::test::logged_at(stack.rig_process(0), "fault injected");
+  ASSERT_TRUE(broken) << "the rig faulted before the spring broke: " << fault->fault_text();
+  const double detected = tt::test::seconds_between(*broken, arrived);
+  spdlog::info("spring broken mid-goal reported {:.3f} s after it broke: {}", detected, fault->fault_text());
+  EXPECT_EQ(fault->fault_flags(), tt::RIG_FAULT_FORCE_LIMIT) << fault->fault_text();
+  EXPECT_NE(fault->fault_text().find("feed-forward while moving"), std::string::npos) << fault->fault_text();
+  ASSERT_TRUE(before);
+  const tt::Vec3 rate(before->length_rate_measured()[0], before->length_rate_measured()[1],
+                      before->length_rate_measured()[2]);
+  EXPECT_GT(rate.cwiseAbs().maxCoeff(), 0.05) << "the goal was moving when the fault came";
+  EXPECT_GT(detected, 0.1 - 0.01);
+  EXPECT_LT(detected, 0.1 + 0.5);
+  const std::optional<int> status = goal->wait(10s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(WEXITSTATUS(*status), 5) << "ttctl exits 5 for an aborted goal: " << goal->output();
 }

@@ -384,9 +384,12 @@ class Mission {
 
   /// The rigs section as a table, one column per path.
   static void print_rigs(const nlohmann::json& rigs) {
+    std::vector<std::string> paths;
+    for (const char* path : {"twin", "bridge"})
+      if (rigs.contains(path)) paths.emplace_back(path);
     std::printf("\n== the two rig paths (errors in mm; each against its own rig's truth)\n%-44s", "");
-    for (const auto& [path, r] : rigs.items())
-      std::printf(" %18s", (path + ", " + r["time_base"].get<std::string>()).c_str());
+    for (const std::string& path : paths)
+      std::printf(" %18s", (path + ", " + rigs[path]["time_base"].get<std::string>()).c_str());
     std::printf("\n");
     const std::pair<const char*, const char*> rows[] = {
         {"tracking_error_max_m", "tracking error vs truth, max"},
@@ -397,20 +400,20 @@ class Mission {
         {"following_error_change_p99_m", "  its change over a period, p99"},
         {"following_error_change_max_m", "  its change over a period, max"}};
     std::set<std::string> names;
-    for (const auto& [path, r] : rigs.items())
-      for (const auto& [name, t] : r["trajectories"].items()) names.insert(name);
+    for (const std::string& path : paths)
+      for (const auto& [name, t] : rigs[path]["trajectories"].items()) names.insert(name);
     for (const std::string& name : names)
       for (const auto& [key, text] : rows) {
         std::printf("%-44s", (name + ": " + text).c_str());
-        for (const auto& [path, r] : rigs.items()) {
-          const nlohmann::json& t = r["trajectories"];
+        for (const std::string& path : paths) {
+          const nlohmann::json& t = rigs[path]["trajectories"];
           if (t.contains(name)) std::printf(" %18.3f", t[name][key].get<double>() * 1e3);
           else std::printf(" %18s", "-");
         }
         std::printf("\n");
       }
     std::printf("%-44s", "deadline misses (latency over the period)");
-    for (const auto& [path, r] : rigs.items()) std::printf(" %18zu", r["deadline_misses"].get<std::size_t>());
+    for (const std::string& path : paths) std::printf(" %18zu", rigs[path]["deadline_misses"].get<std::size_t>());
     std::printf("\n");
   }
 
