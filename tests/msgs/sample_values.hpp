@@ -33,6 +33,7 @@ constexpr std::uint32_t enum_size(tt::GoalKind) { return 6; }
 constexpr std::uint32_t enum_size(tt::GoalState) { return 6; }
 constexpr std::uint32_t enum_size(tt::IkReason) { return 12; }
 constexpr std::uint32_t enum_size(tt::RigMode) { return 4; }
+constexpr std::uint32_t enum_size(tt::PoseEstimate) { return 3; }
 constexpr std::uint32_t enum_size(tt::RigRequest) { return 4; }
 constexpr std::uint32_t enum_size(tt::ProcessMode) { return 5; }
 
@@ -84,8 +85,9 @@ template <class F> void for_each_field(const tt::IkStatus*, F&& f) {
 }
 template <class F> void for_each_field(const tt::RigState*, F&& f) {
   TT_FIELD(header); TT_FIELD(length_measured); TT_FIELD(length_rate_measured); TT_FIELD(force_measured);
-  TT_FIELD(pressure_a); TT_FIELD(pressure_b); TT_FIELD(pose_valid); TT_FIELD(position_estimate_base);
-  TT_FIELD(orientation_estimate_wxyz); TT_FIELD(mode); TT_FIELD(fault_flags); TT_FIELD(fault_text);
+  TT_FIELD(pressure_a); TT_FIELD(pressure_b); TT_FIELD(pose_valid); TT_FIELD(pose_estimate_kind);
+  TT_FIELD(position_estimate_base); TT_FIELD(orientation_estimate_wxyz); TT_FIELD(velocity_estimate_base);
+  TT_FIELD(angular_velocity_estimate_body); TT_FIELD(mode); TT_FIELD(fault_flags); TT_FIELD(fault_text);
   TT_FIELD(last_command_seq); TT_FIELD(clamped);
 }
 template <class F> void for_each_field(const tt::RigControl*, F&& f) {

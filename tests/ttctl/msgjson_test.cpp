@@ -75,6 +75,7 @@ std::string idl_type_name(tt::GoalKind) { return "GoalKind"; }
 std::string idl_type_name(tt::GoalState) { return "GoalState"; }
 std::string idl_type_name(tt::IkReason) { return "IkReason"; }
 std::string idl_type_name(tt::RigMode) { return "RigMode"; }
+std::string idl_type_name(tt::PoseEstimate) { return "PoseEstimate"; }
 std::string idl_type_name(tt::RigRequest) { return "RigRequest"; }
 std::string idl_type_name(tt::ProcessMode) { return "ProcessMode"; }
 
@@ -166,13 +167,14 @@ template <class Enum> void expect_enum_names_follow_idl() {
 }
 
 TEST(MsgJson, EnumNamesAreTheIdlEnumeratorsInLowerCaseWithoutPrefix) {
-  ASSERT_EQ(idl_enums().size(), 8U) << "an IDL enum was added: give it names in msgjson and a line here";
+  ASSERT_EQ(idl_enums().size(), 9U) << "an IDL enum was added: give it names in msgjson and a line here";
   expect_enum_names_follow_idl<tt::Backend>();
   expect_enum_names_follow_idl<tt::ActuatorModel>();
   expect_enum_names_follow_idl<tt::GoalKind>();
   expect_enum_names_follow_idl<tt::GoalState>();
   expect_enum_names_follow_idl<tt::IkReason>();
   expect_enum_names_follow_idl<tt::RigMode>();
+  expect_enum_names_follow_idl<tt::PoseEstimate>();
   expect_enum_names_follow_idl<tt::RigRequest>();
   expect_enum_names_follow_idl<tt::ProcessMode>();
   // The names scripts are written against (issue 4, DESIGN.md): spelled out once.
@@ -203,6 +205,8 @@ TEST(MsgJson, FilledRigStateHasNamedFieldsAndValues) {
   state.fault_flags(tt::RIG_FAULT_COMMAND_TIMEOUT | tt::RIG_FAULT_STROKE_LIMIT);
   state.fault_text("command timeout");
   state.pose_valid(true);
+  state.pose_estimate_kind(tt::POSE_ESTIMATE_DYNAMIC);
+  state.velocity_estimate_base({0.25, -0.5, 0.0});
   const json j = json::parse(tt::msgjson::to_json(state).dump());
   EXPECT_EQ(j.at("header"), json::parse(R"({"stamp_ns":42,"seq":7,"writer_id":"tt-bridge"})"));
   EXPECT_EQ(j.at("length_measured"), json::parse("[0.51,0.52,0.53]"));
@@ -213,6 +217,9 @@ TEST(MsgJson, FilledRigStateHasNamedFieldsAndValues) {
   EXPECT_EQ(j.at("pose_valid"), true);
   EXPECT_EQ(j.at("clamped"), false);
   EXPECT_EQ(j.at("orientation_estimate_wxyz").size(), 4U);
+  EXPECT_EQ(j.at("pose_estimate_kind"), "dynamic");
+  EXPECT_EQ(j.at("velocity_estimate_base"), json::parse("[0.25,-0.5,0.0]"));
+  EXPECT_EQ(j.at("angular_velocity_estimate_body").size(), 3U);
 }
 
 TEST(MsgJson, GoalWithWaypointsIsNestedObjectsInAnArray) {

@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "tt/cli/args.hpp"
+#include "tt/convert/pose_estimate.hpp"
 #include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/mechanism_file.hpp"
-#include "tt/core/statics.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dynamics/simulator.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
@@ -419,7 +419,9 @@ class TwinNode {
     st.force_measured(convert::to_array(force));
     st.pressure_a(convert::to_array(s.pressure_a));
     st.pressure_b(convert::to_array(s.pressure_b));
-    estimate_pose(length, st);
+    // The pose the rig's own sensors imply, as tt-bridge estimates it (tt::estimation; its quasi-static fallback
+    // is flagged in pose_estimate_kind).
+    convert::write_pose_estimate(estimation::update(estimator_model_, estimator_, {s.t, length, s.length_rate, force}), st);
     st.mode(to_msg(lifecycle_.mode()));
     st.fault_flags(lifecycle_.faults());
     st.fault_text(lifecycle_.fault_text());
@@ -446,26 +448,6 @@ class TwinNode {
     truth_.write(tr);
   }
 
-  // The pose the rig's own sensors imply: forward kinematics of the measured lengths (with the rig's known
-  // load when there is one), as the hardware bridge estimates it.
-  void estimate_pose(const Vec3& length, tt::RigState& st) const {
-    const Mechanism& m = options_.model.mechanism;
-    const bool loaded = options_.model.gravity && options_.model.total_mass() > 0;
-    if (!loaded) {
-      const std::optional<Vec3> r = forward_kinematics(m, length);
-      st.pose_valid(r.has_value());
-      st.position_estimate_base(convert::to_array(r.value_or(Vec3::Constant(NAN))));
-      st.orientation_estimate_wxyz({1.0, 0.0, 0.0, 0.0});
-      return;
-    }
-    Wrench load;
-    load.force = {0.0, 0.0, -options_.model.total_mass() * options_.model.gravity_acceleration};
-    const StaticsResult fs = forward_statics(m, length, load);
-    st.pose_valid(fs.exists && fs.converged);
-    st.position_estimate_base(convert::to_array(fs.pose.r_world));
-    st.orientation_estimate_wxyz(convert::to_wxyz(Eigen::Quaterniond(fs.pose.A_world_platform)));
-  }
-
   dds::Node& node_;
   TwinOptions options_;
   dds::Writer<tt::RigDescriptionPubSubType> description_;
@@ -477,6 +459,9 @@ class TwinNode {
   rig::RigLifecycle lifecycle_;
   rig::CommandFollower follower_{options_.command_timeout};  ///< wall time: the target the commands define
   std::mt19937_64 noise_;
+  estimation::EstimatorModel estimator_model_{
+      convert::estimator_model_from(options_.model, options_.noise_length, options_.noise_force)};
+  estimation::EstimatorState estimator_{};
   Vec3 last_rate_{Vec3::Zero()};
   std::uint64_t last_command_seq_{0};
   std::int64_t last_command_steady_ns_{0};

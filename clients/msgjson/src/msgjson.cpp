@@ -66,8 +66,9 @@ template <class F> void fields(const tt::IkStatus*, F&& f) {
 }
 template <class F> void fields(const tt::RigState*, F&& f) {
   TT_FIELD(header); TT_FIELD(length_measured); TT_FIELD(length_rate_measured); TT_FIELD(force_measured);
-  TT_FIELD(pressure_a); TT_FIELD(pressure_b); TT_FIELD(pose_valid); TT_FIELD(position_estimate_base);
-  TT_FIELD(orientation_estimate_wxyz); TT_FIELD(mode); TT_FIELD(fault_flags); TT_FIELD(fault_text);
+  TT_FIELD(pressure_a); TT_FIELD(pressure_b); TT_FIELD(pose_valid); TT_FIELD(pose_estimate_kind);
+  TT_FIELD(position_estimate_base); TT_FIELD(orientation_estimate_wxyz); TT_FIELD(velocity_estimate_base);
+  TT_FIELD(angular_velocity_estimate_body); TT_FIELD(mode); TT_FIELD(fault_flags); TT_FIELD(fault_text);
   TT_FIELD(last_command_seq); TT_FIELD(clamped);
 }
 template <class F> void fields(const tt::RigControl*, F&& f) {
@@ -209,6 +210,7 @@ constexpr std::string_view kIkReason[] = {"ok",           "not_finite",     "out
                                           "no_equilibrium", "unstable",     "actuator_pulls",   "force_limit",
                                           "cable_slack",  "near_singularity", "no_description", "internal"};
 constexpr std::string_view kRigMode[] = {"disabled", "enabled", "fault", "estop"};
+constexpr std::string_view kPoseEstimateKind[] = {"none", "quasi_static", "dynamic"};
 constexpr std::string_view kRigRequest[] = {"enable", "disable", "estop", "reset"};
 constexpr std::string_view kProcessMode[] = {"starting", "running", "degraded", "stopping", "failed"};
 
@@ -219,6 +221,7 @@ static_assert(std::size(kGoalKind) == tt::GOAL_KIND_CANCEL + 1U);
 static_assert(std::size(kGoalState) == tt::GOAL_STATE_CANCELLED + 1U);
 static_assert(std::size(kIkReason) == tt::IK_REASON_INTERNAL + 1U);
 static_assert(std::size(kRigMode) == tt::RIG_MODE_ESTOP + 1U);
+static_assert(std::size(kPoseEstimateKind) == tt::POSE_ESTIMATE_DYNAMIC + 1U);
 static_assert(std::size(kRigRequest) == tt::RIG_REQUEST_RESET + 1U);
 static_assert(std::size(kProcessMode) == tt::PROCESS_MODE_FAILED + 1U);
 
@@ -230,6 +233,7 @@ std::span<const std::string_view> enum_names(tt::GoalKind) noexcept { return kGo
 std::span<const std::string_view> enum_names(tt::GoalState) noexcept { return kGoalState; }
 std::span<const std::string_view> enum_names(tt::IkReason) noexcept { return kIkReason; }
 std::span<const std::string_view> enum_names(tt::RigMode) noexcept { return kRigMode; }
+std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept { return kPoseEstimateKind; }
 std::span<const std::string_view> enum_names(tt::RigRequest) noexcept { return kRigRequest; }
 std::span<const std::string_view> enum_names(tt::ProcessMode) noexcept { return kProcessMode; }
 
@@ -249,6 +253,7 @@ template tt::GoalKind from_name<tt::GoalKind>(std::string_view);
 template tt::GoalState from_name<tt::GoalState>(std::string_view);
 template tt::IkReason from_name<tt::IkReason>(std::string_view);
 template tt::RigMode from_name<tt::RigMode>(std::string_view);
+template tt::PoseEstimate from_name<tt::PoseEstimate>(std::string_view);
 template tt::RigRequest from_name<tt::RigRequest>(std::string_view);
 template tt::ProcessMode from_name<tt::ProcessMode>(std::string_view);
 

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <spdlog/fmt/fmt.h>
 
+#include "tt/convert/pose_estimate.hpp"
+
 namespace tt::bridge {
 
 namespace mm = tt::modbus_map;
@@ -45,6 +47,13 @@ BridgeCore::BridgeCore(BridgeConfig config)
       following_{FollowingWatch(0, config_.following_error_max, config_.following_error_time),
                  FollowingWatch(1, config_.following_error_max, config_.following_error_time),
                  FollowingWatch(2, config_.following_error_max, config_.following_error_time)} {
+  estimator_model_.mechanism = config_.mechanism;
+  estimator_model_.payload_mass = config_.payload_mass;
+  estimator_model_.gravity = config_.gravity;
+  estimator_model_.gravity_acceleration = config_.gravity_acceleration;
+  estimator_model_.force_sensing = {true, config_.hydraulic.viscous_friction, config_.hydraulic.coulomb_friction,
+                                    config_.hydraulic.coulomb_speed};
+  estimation::validate(estimator_model_);
   const ActuatorLimits& lim = config_.mechanism.actuator;
   range_.length_min = lim.length_min;
   range_.length_max = lim.length_max;
@@ -118,27 +127,10 @@ void BridgeCore::on_write_failed(const std::string& error) {
 
 std::string BridgeCore::fault_text() const { return fault_text_; }
 
-void BridgeCore::estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force) {
-  (void)force;
-  const double m = config_.mechanism.platform.mass + config_.payload_mass;
-  out.pose_valid(false);
-  if (!config_.gravity) {
-    // Without a load the statics' answer is the closed form (A = I).
-    if (const auto r = forward_kinematics(config_.mechanism, length)) {
-      out.pose_valid(true);
-      out.position_estimate_base({(*r)[0], (*r)[1], (*r)[2]});
-      out.orientation_estimate_wxyz({1.0, 0.0, 0.0, 0.0});
-    }
-    return;
-  }
-  Wrench load;
-  load.force = Vec3(0.0, 0.0, -m * config_.gravity_acceleration);
-  const StaticsResult s = forward_statics(config_.mechanism, length, load);
-  if (!s.exists || !s.converged) return;
-  const Eigen::Quaterniond q(s.pose.A_world_platform);
-  out.pose_valid(true);
-  out.position_estimate_base({s.pose.r_world[0], s.pose.r_world[1], s.pose.r_world[2]});
-  out.orientation_estimate_wxyz({q.w(), q.x(), q.y(), q.z()});
+void BridgeCore::estimate_pose(tt::RigState& out, std::int64_t stamp_ns, const Measurement& m) {
+  // The chamber force carries the cylinder's friction: the estimator's ForceSensing takes it off at the rate.
+  const estimation::Measurement sample{static_cast<double>(stamp_ns) * 1e-9, m.length, m.velocity, m.force};
+  convert::write_pose_estimate(estimation::update(estimator_model_, estimator_, sample), out);
 }
 
 mm::HoldingImage BridgeCore::hold_registers(const Vec3& length, std::uint16_t control) {
@@ -164,6 +156,7 @@ CycleOutput BridgeCore::on_read_failed(std::int64_t stamp_ns, const mm::Result<m
     tt::RigState s = last_state_;
     s.header().stamp_ns(stamp_ns);
     s.pose_valid(false);
+    s.pose_estimate_kind(tt::POSE_ESTIMATE_NONE);
     s.mode(tt::RIG_MODE_FAULT);
     s.fault_flags(lifecycle_.faults());
     s.fault_text(fault_text());
@@ -367,7 +360,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
   s.force_measured({m.force[0], m.force[1], m.force[2]});
   s.pressure_a({m.pressure_a[0], m.pressure_a[1], m.pressure_a[2]});
   s.pressure_b({m.pressure_b[0], m.pressure_b[1], m.pressure_b[2]});
-  estimate_pose(s, m.length, m.force);
+  estimate_pose(s, heartbeat_.measurement_stamp_ns(), m);
   if (!s.pose_valid())
     raise(Fault{FaultCause::no_kinematics, -1, tt::RIG_FAULT_STROKE_LIMIT,
                 "the measured lengths have no forward-kinematics solution"});

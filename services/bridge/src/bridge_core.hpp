@@ -21,6 +21,7 @@
 
 #include "tt/core/statics.hpp"
 #include "tt/dynamics/model.hpp"
+#include "tt/estimation/pose_estimator.hpp"
 #include "tt/modbus_map/register_map.hpp"
 #include "tt/msgs/ActuatorCommand.h"
 #include "tt/msgs/RigControl.h"
@@ -171,7 +172,7 @@ class BridgeCore {
   void watch_motion(const Measurement& m, const Target& target, bool pose_valid, std::int64_t steady_ns);
   [[nodiscard]] modbus_map::HoldingImage registers(const Target& target, const Vec3& length_measured,
                                                    std::int64_t steady_ns);
-  void estimate_pose(tt::RigState& out, const Vec3& length, const Vec3& force);
+  void estimate_pose(tt::RigState& out, std::int64_t stamp_ns, const Measurement& m);
   modbus_map::HoldingImage hold_registers(const Vec3& length, std::uint16_t control);
 
   BridgeConfig config_;
@@ -202,6 +203,9 @@ class BridgeCore {
   long commands_written_{0};
   std::set<std::tuple<FaultCause, int>> raised_causes_{};  ///< (cause, axis) since the last reset
   std::string fault_text_{};               ///< every cause since the last reset, in order
+  // the pose estimate (tt::estimation, as tt-twin's)
+  estimation::EstimatorModel estimator_model_{};
+  estimation::EstimatorState estimator_{};
   // last measurement, for the states published after the connection is lost
   tt::RigState last_state_{};
 };

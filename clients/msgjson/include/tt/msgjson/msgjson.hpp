@@ -40,6 +40,7 @@ namespace tt::msgjson {
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::GoalState) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::IkReason) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::RigMode) noexcept;
+[[nodiscard]] std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::RigRequest) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::ProcessMode) noexcept;
 

@@ -1,0 +1,50 @@
+#include "tt/convert/pose_estimate.hpp"
+
+#include <cmath>
+
+#include "tt/convert/vector.hpp"
+
+namespace tt::convert {
+
+namespace {
+
+tt::PoseEstimate to_msg(estimation::EstimateKind kind) {
+  switch (kind) {
+    case estimation::EstimateKind::none: return tt::POSE_ESTIMATE_NONE;
+    case estimation::EstimateKind::quasi_static: return tt::POSE_ESTIMATE_QUASI_STATIC;
+    case estimation::EstimateKind::dynamic: return tt::POSE_ESTIMATE_DYNAMIC;
+  }
+  return tt::POSE_ESTIMATE_NONE;
+}
+
+}  // namespace
+
+void write_pose_estimate(const estimation::Estimate& e, tt::RigState& state) {
+  const bool valid = e.kind != estimation::EstimateKind::none;
+  state.pose_valid(valid);
+  state.pose_estimate_kind(to_msg(e.kind));
+  state.position_estimate_base(to_array(valid ? e.r_world : Vec3::Constant(NAN)));
+  state.orientation_estimate_wxyz(to_wxyz(valid ? e.q_world_platform : Eigen::Quaterniond::Identity()));
+  state.velocity_estimate_base(to_array(valid ? e.v_world : Vec3::Zero()));
+  state.angular_velocity_estimate_body(to_array(valid ? e.omega_body : Vec3::Zero()));
+}
+
+estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length, double noise_force) {
+  estimation::EstimatorModel m;
+  m.mechanism = model.mechanism;
+  m.payload_mass = model.payload_mass;
+  m.gravity = model.gravity;
+  m.gravity_acceleration = model.gravity_acceleration;
+  if (model.actuator.model == dynamics::ActuatorModel::hydraulic) {
+    const dynamics::HydraulicParams& h = model.actuator.hydraulic;
+    m.force_sensing.includes_cylinder_friction = true;
+    m.force_sensing.viscous_friction = h.viscous_friction;
+    m.force_sensing.coulomb_friction = h.coulomb_friction;
+    m.force_sensing.coulomb_speed = h.coulomb_speed;
+  }
+  if (noise_length > 0) m.noise.length = noise_length;
+  if (noise_force > 0) m.noise.force = noise_force;
+  return m;
+}
+
+}  // namespace tt::convert
