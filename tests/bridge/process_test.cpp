@@ -43,6 +43,7 @@ TEST(BridgeProcess, DescribesItselfAsHardwareAndStartsDisabled) {
   EXPECT_TRUE(s->pose_valid());
   EXPECT_NEAR(s->position_estimate_base()[2], 0.5, 1e-4);
   // Commands while DISABLED are refused: never applied, never written.
+  ASSERT_TRUE(peer.commands_reach_the_rig(10s)) << bridge->output();
   peer.stream({0.85, 0.85, 0.85}, 0.0, 200ms);
   const auto later = peer.wait_for([](const tt::RigState&) { return true; }, 2s);
   ASSERT_TRUE(later);

@@ -136,6 +136,10 @@ class RigPeer {
     return d;
   }
 
+  /// The rig's command reader is matched: what stream() writes reaches it (a check that nothing was applied
+  /// then means something).
+  bool commands_reach_the_rig(std::chrono::milliseconds timeout) { return commands_.wait_for_readers(1, timeout); }
+
   void request(RigRequest r) {
     control_.wait_for_readers(1, 5s);
     RigControl c;

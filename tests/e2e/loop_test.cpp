@@ -161,6 +161,8 @@ TEST_F(ControlLoop, GoalOutsideTheWorkspaceIsRejectedWithItsReasonAndNoSetpoint)
   EXPECT_NE(last_status_->reason().find("stroke_max"), std::string::npos) << last_status_->reason();
   EXPECT_GT(last_status_->first_failing_time(), 0.0);
   loop_->run_until([] { return false; }, 500ms);
+  // A zero from a reader that hears the planner's setpoint writer, not from one that hears nothing.
+  ASSERT_TRUE(setpoints_->wait_for_writers(1, 10s)) << planner_->output();
   EXPECT_EQ(setpoints_seen_, 0);
 }
 
