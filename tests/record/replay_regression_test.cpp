@@ -292,14 +292,26 @@ TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
   std::vector<tt::ActuatorCommand> got;
   tt::dds::WaitLoop loop;
   loop.on_data(commands, [&] { commands.take_all([&](const tt::ActuatorCommand& c, const auto&) { got.push_back(c); }); });
-  // The description first (transient local, the first message of the recording), then the setpoints.
+  // The description first (transient local, the first message of the recording: acknowledged before the
+  // setpoints go), then the setpoints as fast as tt-ik answers them (a command, or a status for a rejection),
+  // with up to 64 unanswered: within tt-ik's setpoint reader depth (256, local profile), and this test's command
+  // reader keeps 256 too.
   ChildProcess replay{{TT_REPLAY_EXE, kRecording.string(), "--topics",
-                       std::string{tt::topics::kRigDescription} + "," + std::string{tt::topics::kSetpoint}, "--rate",
-                       "2", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain", std::to_string(domain)},
+                       std::string{tt::topics::kRigDescription} + "," + std::string{tt::topics::kSetpoint}, "--sim-time",
+                       "--lockstep", std::string{tt::topics::kActuatorCommand} + "," + std::string{tt::topics::kIkStatus},
+                       "--window", "64", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain",
+                       std::to_string(domain)},
                       {}, (work_dir() / "ik-replay.log").string()};
   const bool done = loop.run_until([&] { return got.size() >= expected.size() && !replay.running(); }, 120s);
   loop.run_until([] { return false; }, 100ms);  // anything extra would show up as a count mismatch
+  const auto status = replay.wait(0ms);
   EXPECT_TRUE(done) << got.size() << " of " << expected.size() << " commands\n" << replay.output() << ik.output();
+  EXPECT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << replay.output();
+  // The rate is printed for bench/RESULTS.md, never asserted (speed belongs to benchmarks, not tests).
+  const std::string out = replay.output();
+  const auto rate = out.find("replay rate:");
+  std::printf("tt-ik replay: %s\n",
+              rate == std::string::npos ? "(no rate printed)" : out.substr(rate, out.find('\n', rate) - rate).c_str());
   ASSERT_EQ(got.size(), expected.size()) << ik.output();
 
   TopicDiff diff{.topic = std::string{tt::topics::kActuatorCommand}};

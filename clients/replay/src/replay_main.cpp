@@ -1,7 +1,9 @@
 // tt-replay: publishes an MCAP recording of tt/ topics back onto DDS (DESIGN.md §6).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <thread>
 
@@ -22,7 +24,8 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage: tt-replay FILE [--rate R] [--start S] [--duration S] [--loop] [--topics a,b]
-                 [--sim-time] [--lockstep TOPIC] [--wait-readers S] [--ack-timeout S] [DDS options]
+                 [--sim-time] [--lockstep TOPIC[,TOPIC]] [--window N] [--wait-readers S] [--ack-timeout S]
+                 [DDS options]
 
 Publishes the tt/ messages of an MCAP recording (tt-record's) as recorded, bytes unchanged (header stamps,
 sequence numbers and writer ids are the recorded ones).
@@ -34,14 +37,22 @@ sequence numbers and writer ids are the recorded ones).
   --topics a,b      only these topics
   --sim-time        order by header stamp and publish as fast as the readers take it: after each sample, wait
                     until every matched reliable reader acknowledged it (at most --ack-timeout S, default 5)
-  --lockstep TOPIC  with --sim-time: pace on the process under test's answer instead, as the loop does. After
-                    each sample (other than a transient-local one) stamped t, wait until TOPIC brings a
-                    sample stamped >= t (at most --ack-timeout S). For topics whose acknowledgments cannot
-                    be awaited (tt/ik/command has a lifespan): --topics tt/ik/command --lockstep tt/rig/state
+                    (acknowledgments come with the writer's heartbeat: about 10 samples a second with the
+                    local profile's 100 ms heartbeat period)
+  --lockstep TOPIC  with --sim-time: pace on the process under test's answer instead, as the loop does: a
+                    sample (other than a transient-local one) stamped t counts as answered once one of the
+                    TOPICs (comma-separated) brings a sample stamped >= t; no acknowledgment is awaited (the
+                    answer is the proof of delivery). Unanswered samples wait at most --ack-timeout S each.
+                    Into tt-twin: --topics tt/ik/command --lockstep tt/rig/state; into tt-ik:
+                    --topics tt/rig/description,tt/plan/setpoint --lockstep tt/ik/command,tt/ik/status
+  --window N        with --lockstep: up to N samples may be unanswered at once (default 1: each waits for its
+                    answer). Keep N within the depth of the process under test's reader history (256 for the
+                    local profile's streams), or a reader that falls behind drops the oldest
   --wait-readers S  before publishing, wait up to S seconds until every topic has a matched reader (default 1)
 A truncated or damaged file is reported and what is intact is replayed; the exit status is then 2. An
 unknown schema (not a tt type of this build) is reported and its channel skipped; exit status 2 as well.
 With --lockstep, samples that were not answered within the ack timeout give exit status 3.
+At the end the replay prints how many messages it published in how many seconds (messages/s).
 )";
 
 std::chrono::nanoseconds seconds_option(tt::cli::Args& args, const std::string& name, double fallback,
@@ -103,17 +114,27 @@ int replay(tt::dds::MainContext& ctx) {
   const auto wait_readers = seconds_option(args, "--wait-readers", 1.0, true);
   const auto ack_timeout = seconds_option(args, "--ack-timeout", 5.0, false);
   const std::string lockstep_topic = args.string("--lockstep", "");
+  const auto window_text = args.value("--window");
+  const bool window_given = window_text.has_value();
+  tt::cli::Args window_args{window_given ? std::vector<std::string>{"--window", *window_text} : std::vector<std::string>{}};
+  const double window_option = window_args.positive("--window", 1.0);
   args.finish();
-  const tt::record::TopicType* lockstep_type = nullptr;
-  if (!lockstep_topic.empty()) {
+  std::vector<const tt::record::TopicType*> lockstep_types;
+  for (const std::string& topic : tt::record::split_list(lockstep_topic)) {
     if (!sim_time) throw std::invalid_argument("--lockstep needs --sim-time (it paces a stamp-ordered replay)");
-    lockstep_type = tt::record::find_topic(lockstep_topic);
-    if (lockstep_type == nullptr) throw std::invalid_argument("--lockstep: unknown topic '" + lockstep_topic + "'");
-    if (filter.empty() || std::find(filter.begin(), filter.end(), lockstep_topic) != filter.end()) {
-      throw std::invalid_argument("--lockstep " + lockstep_topic +
+    const tt::record::TopicType* type = tt::record::find_topic(topic);
+    if (type == nullptr) throw std::invalid_argument("--lockstep: unknown topic '" + topic + "'");
+    if (filter.empty() || std::find(filter.begin(), filter.end(), topic) != filter.end()) {
+      throw std::invalid_argument("--lockstep " + topic +
                                   ": the answer topic must not be replayed; name the replayed topics with --topics");
     }
+    lockstep_types.push_back(type);
   }
+  if (window_given && lockstep_types.empty()) throw std::invalid_argument("--window needs --lockstep");
+  if (window_option != std::floor(window_option) || window_option > 65536) {
+    throw std::invalid_argument("--window: a whole number of samples from 1 to 65536");
+  }
+  const auto window = static_cast<std::size_t>(window_option);
 
   int status = 0;
   tt::mcap::Reader recording = [&] {
@@ -199,33 +220,47 @@ int replay(tt::dds::MainContext& ctx) {
   ctx.log->info("{}: {} messages on {} topic(s) to replay ({} transient-local first){}", file, plan.timeline.size(),
                 outputs.size(), plan.preload.size(), sim_time ? ", sim time" : "");
 
-  // The answers of the process under test, for --lockstep: a raw reader (only the header stamp is read).
-  std::unique_ptr<tt::record::RawReader> answers;
+  // The answers of the process under test, for --lockstep: raw readers (only the header stamp is read).
+  std::vector<std::unique_ptr<tt::record::RawReader>> answers;
   eprosima::fastdds::dds::WaitSet answer_wait;
-  if (lockstep_type != nullptr) {
-    answers = std::make_unique<tt::record::RawReader>(participant, *lockstep_type);
-    answers->status_condition().set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
-    answer_wait.attach_condition(answers->status_condition());
+  for (const tt::record::TopicType* type : lockstep_types) {
+    answers.push_back(std::make_unique<tt::record::RawReader>(participant, *type));
+    answers.back()->status_condition().set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+    answer_wait.attach_condition(answers.back()->status_condition());
   }
   std::int64_t latest_answer_ns = std::numeric_limits<std::int64_t>::min();
   std::uint64_t answers_missed = 0;
-  // Waits for an answer stamped >= stamp_ns received after the sample went out; false on the timeout.
-  auto await_answer = [&](std::int64_t stamp_ns) {
-    const auto deadline = std::chrono::steady_clock::now() + ack_timeout;
-    bool answered = false;
-    for (;;) {
-      tt::record::RawSample sample;
-      eprosima::fastdds::dds::SampleInfo info;
-      while (answers->take(sample, info)) {
+  // Stamps of the samples sent and not answered yet, oldest first (stamp order: the timeline is sorted).
+  std::deque<std::int64_t> unanswered;
+  auto take_answers = [&] {
+    tt::record::RawSample sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    for (auto& reader : answers) {
+      while (reader->take(sample, info)) {
         if (!info.valid_data) continue;
-        if (auto stamp = tt::record::cdr_stamp_ns(sample.cdr)) {
-          latest_answer_ns = std::max(latest_answer_ns, *stamp);
-          if (*stamp >= stamp_ns) answered = true;
-        }
+        if (auto stamp = tt::record::cdr_stamp_ns(sample.cdr)) latest_answer_ns = std::max(latest_answer_ns, *stamp);
       }
-      if (answered) return true;
+    }
+    while (!unanswered.empty() && unanswered.front() <= latest_answer_ns) unanswered.pop_front();
+  };
+  // Waits until at most `allowed` samples are unanswered. An oldest sample without an answer within the ack
+  // timeout is counted as missed and given up, so that one lost answer does not stall the rest of the replay.
+  auto await_answers = [&](std::size_t allowed) {
+    auto deadline = std::chrono::steady_clock::now() + ack_timeout;
+    for (;;) {
+      take_answers();
+      if (unanswered.size() <= allowed) return;
       const auto now = std::chrono::steady_clock::now();
-      if (now >= deadline || tt::dds::ShutdownSignal::instance().requested()) return false;
+      if (tt::dds::ShutdownSignal::instance().requested()) return;
+      if (now >= deadline) {
+        if (answers_missed++ == 0) {
+          ctx.log->warn("no '{}' stamped >= {} ns within the ack timeout (latest {} ns)", lockstep_topic,
+                        unanswered.front(), latest_answer_ns);
+        }
+        unanswered.pop_front();
+        deadline = now + ack_timeout;
+        continue;
+      }
       eprosima::fastdds::dds::ConditionSeq active;
       const auto left = std::min(deadline - now, std::chrono::steady_clock::duration{std::chrono::milliseconds{50}});
       const auto left_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
@@ -241,32 +276,40 @@ int replay(tt::dds::MainContext& ctx) {
       ctx.log->debug("no reader of '{}' yet", o.topic);
     }
   }
-  if (answers) {
+  for (auto& reader : answers) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(wait_deadline - std::chrono::steady_clock::now());
-    if (!answers->wait_for_writers(1, std::max(left, std::chrono::milliseconds{0}))) {
-      ctx.log->warn("no writer of '{}' (the answers --lockstep waits for) yet", lockstep_topic);
+    if (!reader->wait_for_writers(1, std::max(left, std::chrono::milliseconds{0}))) {
+      ctx.log->warn("no writer of '{}' (the answers --lockstep waits for) yet", reader->topic_name());
     }
   }
 
   std::uint64_t ack_timeouts = 0;
+  std::chrono::steady_clock::duration ack_wall{};  // spent waiting for acknowledgments
   auto publish = [&](const tt::replay::Item& it) {
     Output& o = outputs[it.output];
     if (o.writer->write(it.message->data)) ++o.published;
-    if (answers && !o.transient_local && !await_answer(it.time_ns)) {
-      if (answers_missed++ == 0) {
-        ctx.log->warn("no '{}' stamped >= {} ns within the ack timeout (latest {} ns)", lockstep_topic, it.time_ns,
-                      latest_answer_ns);
-      }
+    const bool paced_by_answers = !answers.empty() && !o.transient_local;
+    if (paced_by_answers) {
+      unanswered.push_back(it.time_ns);
+      await_answers(window - 1);
+      return;
     }
-    if (sim_time && o.ack_waitable && o.writer->matched_readers() > 0 &&
-        !o.writer->wait_for_acknowledgments(std::chrono::duration_cast<std::chrono::milliseconds>(ack_timeout))) {
-      if (ack_timeouts++ == 0) ctx.log->warn("a reader of '{}' did not acknowledge within the ack timeout", o.topic);
+    if (sim_time && o.ack_waitable && o.writer->matched_readers() > 0) {
+      const auto ack_begin = std::chrono::steady_clock::now();
+      if (!o.writer->wait_for_acknowledgments(std::chrono::duration_cast<std::chrono::milliseconds>(ack_timeout))) {
+        if (ack_timeouts++ == 0) ctx.log->warn("a reader of '{}' did not acknowledge within the ack timeout", o.topic);
+      }
+      ack_wall += std::chrono::steady_clock::now() - ack_begin;
     }
   };
 
+  std::uint64_t timeline_published = 0;
+  std::chrono::steady_clock::duration timeline_wall{};
+  std::chrono::steady_clock::duration timeline_ack_wall{};
   do {
     for (const auto& it : plan.preload) publish(it);
     const auto wall_begin = std::chrono::steady_clock::now();
+    const auto ack_before = ack_wall;
     for (const auto& it : plan.timeline) {
       if (!sim_time) {
         const double offset_s = static_cast<double>(it.time_ns - plan.window_begin_ns) * 1e-9 / rate;
@@ -277,7 +320,11 @@ int replay(tt::dds::MainContext& ctx) {
         break;
       }
       publish(it);
+      ++timeline_published;
     }
+    if (!answers.empty()) await_answers(0);
+    timeline_wall += std::chrono::steady_clock::now() - wall_begin;
+    timeline_ack_wall += ack_wall - ack_before;
   } while (loop && !shutdown.requested());
 
   // The last samples must reach the readers before the writers go away.
@@ -290,6 +337,14 @@ int replay(tt::dds::MainContext& ctx) {
   ctx.log->info("{}: published {} messages{}{}", file, total,
                 ack_timeouts > 0 ? fmt::format(" ({} acknowledgment timeouts)", ack_timeouts) : std::string{},
                 answers_missed > 0 ? fmt::format(" ({} unanswered on {})", answers_missed, lockstep_topic) : std::string{});
+  // The rate of the timeline (the transient-local preload and the final acknowledgment wait excluded): with
+  // --lockstep it includes waiting for the last answer.
+  const double timeline_s = std::chrono::duration<double>(timeline_wall).count();
+  std::printf("replay rate: %llu messages in %.3f s = %.0f messages/s (%.3f s of it waiting for acknowledgments)\n",
+              static_cast<unsigned long long>(timeline_published), timeline_s,
+              timeline_s > 0 ? static_cast<double>(timeline_published) / timeline_s : 0.0,
+              std::chrono::duration<double>(timeline_ack_wall).count());
+  std::fflush(stdout);
   if (answers_missed > 0) status = std::max(status, 3);
   return status;
 }
