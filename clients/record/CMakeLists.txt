@@ -19,12 +19,14 @@ add_custom_command(
 add_library(tt_recording
   src/raw.cpp
   src/schemas.cpp
+  src/sequence_gaps.cpp
   src/topics.cpp
   "${tt_idl_embedded}")
 add_library(tt::recording ALIAS tt_recording)
 target_sources(tt_recording PRIVATE
   include/tt/record/raw.hpp
   include/tt/record/schemas.hpp
+  include/tt/record/sequence_gaps.hpp
   include/tt/record/topics.hpp)
 target_include_directories(tt_recording PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(tt_recording PUBLIC tt::mcap tt::dds tt::msgs)

@@ -1,5 +1,5 @@
 # tt-record / tt-replay / tt::mcap tests. Unit (no network): the MCAP library, schemas, stamps, replay plan.
-# DDS (labels dds, replay; domains 50..55): a fake publisher of every type recorded by tt-record, checked with
+# DDS (labels dds, replay; domains 50..55 and 187, the recorder made to lose): a fake publisher of every type recorded by tt-record, checked with
 # the independent Node reader (tests/record/js, installed by deploy/setup.sh) and replayed back by tt-replay.
 set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
 find_program(TT_NODE_EXE node DOC "Node.js, for the independent MCAP reader of the record tests")
@@ -26,7 +26,7 @@ target_compile_definitions(tt_record_test PRIVATE
 add_dependencies(tt_record_test tt-record tt-replay)
 tt_warnings(tt_record_test)
 
-add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55)
+add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55 187)
 set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_record_shm)
 # One ctest entry for the binary's tests that share one recording (made once, in SetUpTestSuite) and its
 # domains, so they must not run as parallel processes. Measured here: 9 s (the sim-time replay waits for an

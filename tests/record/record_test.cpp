@@ -1,5 +1,5 @@
 // tt-record and tt-replay between real processes (label dds/replay), checked against an independent reader
-// (Foxglove's Node libraries) and against the samples this test published. Domains 50..56.
+// (Foxglove's Node libraries) and against the samples this test published. Domains 50..56 and 187.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -9,7 +9,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <sstream>
+#include <thread>
 #include <tuple>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -456,6 +460,107 @@ TEST(RecordCli, BadOptionsAreRefusedWithAMessage) {
   auto [c3, o3] = tt::test::run({TT_REPLAY_EXE, "--rate", "0"}, log);
   EXPECT_EQ(c3, 1);
   EXPECT_NE(o3.find("no recording given"), std::string::npos) << o3;
+}
+
+}  // namespace
+
+namespace {
+
+template <class PubSubType> typename PubSubType::type decode(const tt::mcap::Bytes& bytes) {
+  tt::mcap::Bytes cdr = bytes;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  payload.data = cdr.data();
+  payload.length = static_cast<std::uint32_t>(cdr.size());
+  payload.max_size = payload.length;
+  typename PubSubType::type out;
+  const bool decoded = PubSubType{}.deserialize(&payload, &out);
+  payload.data = nullptr;  // not the payload's to free
+  if (!decoded) throw std::runtime_error("undecodable sample in the recording");
+  return out;
+}
+
+// A recorder that cannot keep up loses, and says how much. tt-record is stopped (SIGSTOP) while a best-effort
+// keep-last-1 stream (tt/twin/truth's QoS) is published far faster than anything takes it, then resumed: the
+// samples of the stall are dropped by the transport or overwritten in the reader's history. The oracle is the
+// publisher: what it sent minus what the file holds must equal the recorder's "missed" count exactly, in its
+// printed table and in the file's "tt-record loss" metadata; and, counted independently, the gaps in the
+// header.seq numbers in the file (our writer numbers them, not RTPS). Before the stall and after it samples go
+// 10 ms apart, so that the first and the last sample are recorded: a loss before the first or after the last
+// sample taken from a writer is invisible to any reader (the test checks that this is not the case here).
+// Domain 187.
+TEST(RecordLoss, AStalledRecorderCountsWhatItMissedExactly) {
+  constexpr int kDomain = 187;
+  constexpr std::uint64_t kBurst = 20'000;
+  const fs::path file = work_dir() / "lossy.mcap";
+  tt::test::Process recorder{with({TT_RECORD_EXE, "--out", file.string(), "--topics", std::string{tt::topics::kTwinTruth},
+                                   "--description-wait", "0"},
+                                  dds_args(kDomain)),
+                             work_dir() / "lossy.log"};
+  tt::dds::Participant participant{dds(kDomain), "tt-record-loss-publisher"};
+  tt::dds::Writer<tt::TwinTruthPubSubType> writer{participant, std::string{tt::topics::kTwinTruth}};
+  ASSERT_TRUE(writer.wait_for_readers(1, 15s)) << recorder.output();
+  std::this_thread::sleep_for(300ms);  // the reader matched the writer both ways before the first sample
+  auto slowly = [&](int n) {
+    for (int k = 0; k < n; ++k) {
+      tt::TwinTruth sample = tt::test::make_sample<tt::TwinTruth>(static_cast<std::uint64_t>(k));
+      ASSERT_TRUE(writer.write(sample));
+      std::this_thread::sleep_for(10ms);
+    }
+  };
+  slowly(20);
+  std::this_thread::sleep_for(300ms);
+  recorder.signal(SIGSTOP);
+  tt::TwinTruth burst = tt::test::make_sample<tt::TwinTruth>(0);
+  for (std::uint64_t k = 0; k < kBurst; ++k) (void)writer.write(burst);
+  recorder.signal(SIGCONT);
+  std::this_thread::sleep_for(500ms);
+  slowly(20);
+  std::this_thread::sleep_for(500ms);
+  const std::uint64_t sent = writer.last_seq();
+  recorder.signal(SIGINT);
+  const auto code = recorder.wait(15s);
+  ASSERT_TRUE(code) << "tt-record did not stop on SIGINT";
+  ASSERT_EQ(*code, 0) << recorder.output();
+
+  const auto r = tt::mcap::Reader::open(file);
+  ASSERT_TRUE(r.intact()) << r.problems().front();
+  std::vector<std::uint64_t> seqs;
+  for (const auto& m : r.messages()) {
+    if (r.channels().at(m.channel_id).topic == tt::topics::kTwinTruth)
+      seqs.push_back(decode<tt::TwinTruthPubSubType>(m.data).header().seq());
+  }
+  ASSERT_FALSE(seqs.empty()) << recorder.output();
+  ASSERT_TRUE(std::is_sorted(seqs.begin(), seqs.end())) << "recorded out of order";
+  ASSERT_EQ(seqs.front(), 1u) << "the first sample was lost: the count cannot see that loss";
+  ASSERT_EQ(seqs.back(), sent) << "the last sample was lost: the count cannot see that loss\n" << recorder.output();
+  const std::uint64_t recorded = seqs.size();
+  const std::uint64_t header_gaps = seqs.back() - seqs.front() + 1 - recorded;
+
+  std::map<std::string, std::string> loss;
+  for (const auto& [name, values] : r.metadata())
+    if (name == "tt-record loss") loss = values;
+  const std::string topic{tt::topics::kTwinTruth};
+  ASSERT_TRUE(loss.contains(topic + ".missed")) << "no 'tt-record loss' metadata in the file";
+  const std::uint64_t missed = std::stoull(loss.at(topic + ".missed"));
+  EXPECT_EQ(std::stoull(loss.at(topic + ".recorded")), recorded);
+  EXPECT_EQ(loss.at(topic + ".writers"), "1");
+  EXPECT_GT(missed, 0u) << "the stalled recorder lost nothing: the test did not make it lose";
+  EXPECT_EQ(sent - recorded, missed) << "sent " << sent << ", recorded " << recorded;
+  EXPECT_EQ(header_gaps, missed);
+
+  // The printed table: "tt/twin/truth  recorded  missed  sample_lost  sample_rejected  writers".
+  const std::string out = recorder.output();
+  const auto row = out.find(topic + " ");
+  ASSERT_NE(row, std::string::npos) << "no per-topic loss line printed on stop:\n" << out;
+  std::istringstream line{out.substr(row + topic.size(), out.find('\n', row) - row - topic.size())};
+  std::uint64_t printed_recorded = 0, printed_missed = 0, sample_lost = 0, sample_rejected = 0;
+  line >> printed_recorded >> printed_missed >> sample_lost >> sample_rejected;
+  EXPECT_EQ(printed_recorded, recorded) << out;
+  EXPECT_EQ(printed_missed, missed) << out;
+  std::printf("sent %llu, recorded %llu, missed %llu (header.seq gaps %llu); DDS sample_lost %llu, sample_rejected %llu\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(recorded),
+              static_cast<unsigned long long>(missed), static_cast<unsigned long long>(header_gaps),
+              static_cast<unsigned long long>(sample_lost), static_cast<unsigned long long>(sample_rejected));
 }
 
 }  // namespace

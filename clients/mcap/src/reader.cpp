@@ -276,6 +276,17 @@ void Reader::scan_data(ByteView file) {
           break;
         }
         case Opcode::message: messages_.push_back(get_message(body)); break;
+        case Opcode::metadata: {
+          std::string name = body.str();
+          Metadata map_of;
+          In map{body.bytes32()};
+          while (map.remaining() > 0) {
+            std::string key = map.str();
+            map_of[std::move(key)] = map.str();
+          }
+          metadata_.emplace_back(std::move(name), std::move(map_of));
+          break;
+        }
         case Opcode::chunk:
           chunk_offsets.insert(at);
           scan_chunk(record.subspan(kRecordPrefix));
@@ -287,7 +298,7 @@ void Reader::scan_data(ByteView file) {
           break;
         }
         case Opcode::footer: problem(at, "Footer inside the data section"); break;
-        default: break;  // message indexes, attachments, metadata: nothing we replay
+        default: break;  // message indexes, attachments: nothing we replay
       }
     } catch (const Malformed& e) {
       problem(at, "malformed " + opcode_name(op) + " record: " + e.what());

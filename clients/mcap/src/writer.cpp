@@ -195,6 +195,26 @@ void Writer::flush() {
   file_.flush();
 }
 
+void Writer::write_metadata(const std::string& name, const Metadata& metadata) {
+  if (closed_) throw McapError("'" + path_.string() + "' is closed: no metadata can be added");
+  write_chunk();  // a Metadata record stands between chunks, never inside one
+  Bytes body;
+  Out out{body};
+  out.str(name);
+  std::size_t at = out.begin_prefixed();
+  for (const auto& [key, value] : metadata) {
+    out.str(key);
+    out.str(value);
+  }
+  out.end_prefixed(at);
+  const std::uint64_t start = offset_;
+  write_record(Opcode::metadata, body);
+  metadata_indexes_.push_back({start, offset_ - start, name});
+  ++statistics_.metadata_count;
+  file_.flush();
+  if (!file_) throw McapError("write to '" + path_.string() + "' failed");
+}
+
 void Writer::close() {
   if (closed_) return;
   closed_ = true;  // whatever happens below, never twice
@@ -274,6 +294,16 @@ void Writer::close() {
       out.u64(ci.compressed_size);
       out.u64(ci.uncompressed_size);
       append_record(summary, Opcode::chunk_index, body);
+    }
+  });
+  group(Opcode::metadata_index, [&] {
+    for (const auto& mi : metadata_indexes_) {
+      Bytes body;
+      Out out{body};
+      out.u64(mi.offset);
+      out.u64(mi.length);
+      out.str(mi.name);
+      append_record(summary, Opcode::metadata_index, body);
     }
   });
   const std::uint64_t summary_offset_start = summary_start + summary.size();

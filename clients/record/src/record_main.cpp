@@ -21,6 +21,9 @@ source timestamp, both ns since the Unix epoch. The RigDescription is recorded f
 back up to --description-wait seconds (default 2; 0: do not wait) until it arrives. A chunk is written out
 when it reaches --chunk-size bytes (default 1 MiB) or has been open --chunk-duration seconds (default 1): a
 crash of the recorder loses at most that last stretch, and the intact part stays readable (tt-replay).
+On stop it prints per topic what it recorded and what it missed: sequence numbers skipped between the samples
+taken from each writer ("missed"), and the readers' SAMPLE_LOST and SAMPLE_REJECTED statuses; the same counts
+go into the file, as a Metadata record named "tt-record loss" (keys "<topic>.recorded", ".missed", ...).
 )";
 }  // namespace
 
@@ -64,6 +67,16 @@ int main(int argc, char** argv) {
     tt::record::Recorder recorder{options, ctx.log};
     const tt::record::RecorderStats stats = recorder.run();
     ctx.log->info("wrote {}: {} messages, {} bytes", options.out.string(), stats.messages, stats.bytes);
+    // Per topic, on stdout (data, not a log): what the file lacks, never silent even when it is nothing.
+    std::printf("%-22s %10s %10s %12s %16s %8s\n", "topic", "recorded", "missed", "sample_lost", "sample_rejected",
+                "writers");
+    for (const tt::record::TopicLoss& l : stats.loss) {
+      std::printf("%-22s %10llu %10llu %12llu %16llu %8llu\n", l.topic.c_str(),
+                  static_cast<unsigned long long>(l.recorded), static_cast<unsigned long long>(l.missed),
+                  static_cast<unsigned long long>(l.sample_lost), static_cast<unsigned long long>(l.sample_rejected),
+                  static_cast<unsigned long long>(l.writers));
+    }
+    std::fflush(stdout);
     return 0;
   });
 }

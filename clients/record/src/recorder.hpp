@@ -16,6 +16,7 @@
 #include "tt/dds/wait_loop.hpp"
 #include "tt/mcap/mcap.hpp"
 #include "tt/record/raw.hpp"
+#include "tt/record/sequence_gaps.hpp"
 #include "tt/record/topics.hpp"
 
 namespace tt::record {
@@ -36,11 +37,26 @@ struct RecorderOptions {
   tt::dds::DdsOptions dds;
 };
 
+/// What one topic's recording lacks, by the three counts a DDS reader offers.
+struct TopicLoss {
+  std::string topic;
+  std::uint64_t recorded{0};
+  std::uint64_t missed{0};           ///< sequence numbers skipped between taken samples (SequenceGaps)
+  std::uint64_t sample_lost{0};      ///< the reader's SAMPLE_LOST status, total
+  std::uint64_t sample_rejected{0};  ///< the reader's SAMPLE_REJECTED status, total
+  std::uint64_t writers{0};          ///< writers a sample was taken from
+};
+
 struct RecorderStats {
   std::uint64_t messages{0};
   std::uint64_t bytes{0};  ///< file size at the end
   std::vector<std::uint64_t> messages_per_topic;  ///< in the order of the selected topics
+  std::vector<TopicLoss> loss;                    ///< the same order
 };
+
+/// The name of the Metadata record tt-record writes its loss counts into: keys "<topic>.<count>" with count
+/// recorded, missed, sample_lost, sample_rejected, writers (decimal).
+inline constexpr const char* kLossMetadataName = "tt-record loss";
 
 class Recorder {
  public:
@@ -58,6 +74,7 @@ class Recorder {
     std::unique_ptr<RawReader> reader;
     std::uint16_t channel{};
     std::uint64_t count{0};
+    SequenceGaps gaps;
   };
   struct Held {
     std::uint16_t channel;
@@ -69,6 +86,7 @@ class Recorder {
   void release_held();
   void progress();
   void flush_old_chunk();
+  [[nodiscard]] TopicLoss loss_of(const Topic& topic) const;
 
   RecorderOptions options_;
   std::shared_ptr<spdlog::logger> log_;
@@ -80,6 +98,7 @@ class Recorder {
   std::chrono::steady_clock::time_point hold_until_;
   std::deque<Held> held_;
   std::chrono::steady_clock::time_point started_;
+  std::uint64_t started_wall_ns_{0};  // samples published before it count as history, not as loss
   std::uint64_t last_progress_messages_{0};
   std::chrono::steady_clock::time_point last_progress_;
   std::optional<std::chrono::steady_clock::time_point> chunk_open_since_;  // first tick that saw it open

@@ -161,6 +161,9 @@ class Writer {
   void write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, ByteView data);
   /// Writes the open chunk out now (e.g. before a long pause), so a crash cannot lose it.
   void flush();
+  /// Writes a Metadata record named `name` (after the open chunk) and indexes it in the summary. Throws
+  /// McapError once closed or on an I/O error.
+  void write_metadata(const std::string& name, const Metadata& metadata);
   /// Writes the open chunk, DataEnd, the summary, the footer and the closing magic. Idempotent.
   void close();
 
@@ -187,6 +190,12 @@ class Writer {
   std::vector<std::uint32_t> sequences_;  // last sequence per channel
   Statistics statistics_;
   std::vector<ChunkIndex> chunk_indexes_;
+  struct MetadataIndex {
+    std::uint64_t offset;
+    std::uint64_t length;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes_;
   // The open chunk: its records, and per channel the (log_time, offset in records) of its messages.
   Bytes chunk_records_;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_message_index_;
@@ -209,6 +218,8 @@ class Reader {
   [[nodiscard]] const std::map<std::uint16_t, Channel>& channels() const noexcept { return channels_; }
   /// Every intact message, in file order.
   [[nodiscard]] const std::vector<Message>& messages() const noexcept { return messages_; }
+  /// Every intact Metadata record of the data section, in file order: (name, key -> value).
+  [[nodiscard]] const std::vector<std::pair<std::string, Metadata>>& metadata() const noexcept { return metadata_; }
   /// The summary's statistics and chunk indexes, when the file has an intact summary.
   [[nodiscard]] const std::optional<Statistics>& statistics() const noexcept { return statistics_; }
   [[nodiscard]] const std::vector<ChunkIndex>& chunk_indexes() const noexcept { return chunk_indexes_; }
@@ -230,6 +241,7 @@ class Reader {
   std::map<std::uint16_t, Schema> schemas_;
   std::map<std::uint16_t, Channel> channels_;
   std::vector<Message> messages_;
+  std::vector<std::pair<std::string, Metadata>> metadata_;
   std::optional<Statistics> statistics_;
   std::vector<ChunkIndex> chunk_indexes_;
   bool has_summary_{false};
