@@ -293,8 +293,10 @@ TEST_F(Recording, ReplayFromAnOffsetRedeliversTheDescriptionOnly) {
   ASSERT_EQ(std::get<0>(got.samples).size(), 1U) << "the transient-local description before the offset";
   EXPECT_TRUE(tt::test::differences(std::get<0>(published_.samples)[0], std::get<0>(got.samples)[0]).empty());
   EXPECT_EQ(std::get<6>(got.samples).size(), kPerTopic);
-  // --duration cuts the end: 0.3 s start + 0.1 s leaves only the first topics after the pause.
-  auto cut = replay(file_, 53, {"--start", "0.3", "--duration", "0.32"});
+  // --duration cuts the end: the window [0.3 s, 0.7 s) holds the goals (written 0.6 s after the description's
+  // acknowledgment, 5 ms apart: measured at 0.61-0.63 s at load 8, so a window ending at 0.62 s lost one) and
+  // not tt/health, the last topic (after 8 topics of 3 samples 5 ms apart, each acknowledged: >= 0.76 s).
+  auto cut = replay(file_, 53, {"--start", "0.3", "--duration", "0.4"});
   ASSERT_EQ(cut.code, 0) << cut.output;
   EXPECT_EQ(std::get<1>(cut.samples).size(), kPerTopic);       // tt/plan/goal right after the pause
   EXPECT_LT(std::get<9>(cut.samples).size(), kPerTopic);       // tt/health, last, left out
