@@ -93,8 +93,8 @@ Score full_speed(Rig rig, const feedforward::CentroidPath& path) {
 }
 
 // Measured (these seeds, 500 Hz, noise 1e-5 m and 0.5 N), max error over periods 3-4: servo eq. 31 0.074 mm
-// (p50 0.036), eq. 32 0.157 mm (p50 0.065); hydraulic eq. 31 0.074 mm (p50 0.033), eq. 32 0.139 mm
-// (p50 0.059). The quasi-static estimate is 13-18 mm off. Bound: 0.2 mm, the target, 1.3-2.7 times the measured.
+// (p50 0.036), eq. 32 0.157 mm (p50 0.065); hydraulic eq. 31 0.074 mm (p50 0.033), eq. 32 0.146 mm
+// (p50 0.061). The quasi-static estimate is 13-18 mm off. Bound: 0.2 mm, the target, 1.3-2.7 times the measured.
 constexpr double kErrorBound = 2e-4;
 
 TEST(PoseEstimator, ServoEq31) {

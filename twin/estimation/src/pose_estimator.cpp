@@ -134,6 +134,7 @@ bool start(const EstimatorModel& model, EstimatorState& s, const Measurement& m,
       Vec3::Constant(o.initial_velocity_std * o.initial_velocity_std),
       Vec3::Constant(o.initial_angular_velocity_std * o.initial_angular_velocity_std);
   s.platform_force = force;
+  s.length_rate = m.length_rate;
   // The velocity the measured rates imply with the least kinetic energy: the rates are exact in the range of
   // the length Jacobian, the twist rate is left to the filter.
   const Geometry g = detail::make_geometry(model);
@@ -157,7 +158,8 @@ bool start(const EstimatorModel& model, EstimatorState& s, const Measurement& m,
 // the covariance through the transition matrix of the linearised dynamics (third-order series per step) and
 // the process noise: the force sensors' noise through the force input matrix, plus the unmodelled
 // accelerations as white noise.
-void predict(const EstimatorModel& model, const Geometry& g, EstimatorState& s, double dt, const Vec3& force_end) {
+void predict(const EstimatorModel& model, const Geometry& g, EstimatorState& s, double dt, const Vec3& force_end,
+             const Vec3& length_rate) {
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / model.filter.max_step - 1e-9)));
   const double h = dt / steps;
   const Vec3 force_begin = s.platform_force;
@@ -182,8 +184,19 @@ void predict(const EstimatorModel& model, const Geometry& g, EstimatorState& s, 
   G.block<3, 3>(3, 0) = A * B.bottomRows<3>() * (0.5 * dt * dt);
   G.block<3, 3>(6, 0) = B.topRows<3>() * dt;
   G.block<3, 3>(9, 0) = B.bottomRows<3>() * dt;
-  const double force_variance = model.noise.force * model.noise.force;
-  Mat12 Q = G * G.transpose() * force_variance;
+  // A cylinder whose rod reverses between two samples steps its Coulomb friction by 2 F_c somewhere in the
+  // interval: the linear hold of the platform-side force cannot know where, so that axis's force is that
+  // uncertain over the interval. (The forces' uncertainty reaches only the motion the lengths see.)
+  Vec3 force_variance = Vec3::Constant(model.noise.force * model.noise.force);
+  const ForceSensing& fs = model.force_sensing;
+  if (fs.includes_cylinder_friction) {
+    for (int i = 0; i < 3; ++i) {
+      const bool reversing = s.length_rate[i] * length_rate[i] <= 0.0 ||
+                             std::min(std::abs(s.length_rate[i]), std::abs(length_rate[i])) < 3.0 * fs.coulomb_speed;
+      if (reversing) force_variance[i] += 4.0 * fs.coulomb_friction * fs.coulomb_friction;
+    }
+  }
+  Mat12 Q = G * force_variance.asDiagonal() * G.transpose();
   const double qa = model.noise.acceleration_density * model.noise.acceleration_density;
   const double qw = model.noise.angular_acceleration_density * model.noise.angular_acceleration_density;
   for (int axis = 0; axis < 3; ++axis) {
@@ -202,6 +215,7 @@ void predict(const EstimatorModel& model, const Geometry& g, EstimatorState& s, 
   store(s, b);
   s.t += dt;
   s.platform_force = force_end;
+  s.length_rate = length_rate;
 }
 
 enum class Correction { applied, rejected };
@@ -260,7 +274,7 @@ Estimate update(const EstimatorModel& model, EstimatorState& state, const Measur
   if (restart_reason != FallbackReason::none) {
     if (!start(model, state, m, force)) return fallback(model, m.length, FallbackReason::no_solution);
   } else {
-    predict(model, g, state, m.t - state.t, force);
+    predict(model, g, state, m.t - state.t, force, m.length_rate);
   }
 
   double nis = 0.0;

@@ -71,6 +71,7 @@ struct EstimatorState {
   /// Covariance of the error state [dr (3), dtheta (3, spatial: A <- exp([dtheta]x) A), dv (3), domega_body (3)].
   Mat12 covariance{Mat12::Identity()};
   Vec3 platform_force{Vec3::Zero()};  ///< the previous sample's platform-side force [N]
+  Vec3 length_rate{Vec3::Zero()};     ///< the previous sample's measured length rates [m/s]
   int rejections_in_a_row{0};
   double nis_average{0.0};            ///< of the normalised innovation squared, over FilterOptions::converged_nis_time
   double settled_since{-1.0};         ///< time since which the convergence conditions hold; < 0: they do not
