@@ -29,8 +29,9 @@ tt_warnings(tt_record_test)
 add_test(NAME record_shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 50 51 52 53 54 55 187)
 set_tests_properties(record_shm_clean PROPERTIES LABELS "dds;replay" FIXTURES_CLEANUP tt_record_shm)
 # One ctest entry for the binary's tests that share one recording (made once, in SetUpTestSuite) and its
-# domains, so they must not run as parallel processes. Measured here: 9 s (the sim-time replay waits for an
-# acknowledgment per sample, up to one 100 ms heartbeat period of the local profile); the timeout is for a hang.
+# domains, so they must not run as parallel processes. Measured here: 16-21 s at load 8-10 (the sim-time replay
+# waits for an acknowledgment per sample, up to one 100 ms heartbeat period of the local profile; the loss test
+# RecordLoss takes about 3 s of it); the timeout is for a hang.
 # The independent Node reader's check is an entry of its own (with a recording of its own), so that a skip of
 # it (TT_ALLOW_SKIP only) is reported as a skip and not inside a pass.
 set(_tt_node_check Recording.TheIndependentReaderDecodesEveryPublishedValue)
