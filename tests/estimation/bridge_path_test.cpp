@@ -100,9 +100,8 @@ BridgeScore run_bridge(const feedforward::CentroidPath& path) {
   return score;
 }
 
-// Measured over periods 3-4: eq. 31 p50 0.024 mm, max 0.106 mm (bound: the 0.2 mm target); eq. 32 p50
-// 0.046 mm, max 0.251 mm, at the turning points of the line, where all three rods reverse together and their
-// rates chatter by +-0.04 m/s through the Coulomb friction (bound 0.5 mm: the target is not met there).
+// Measured over periods 3-4 (BridgeCore's default controller_cycle 1 ms as the stamps' uncertainty): eq. 31
+// p50 0.044 mm, max 0.132 mm; eq. 32 p50 0.018 mm, max 0.054 mm. Bound: the 0.2 mm target.
 TEST(BridgePathEstimate, HydraulicEmulatorEq31) {
   const BridgeScore s = run_bridge(feedforward::paper_eq31_path());
   EXPECT_EQ(s.samples, 1001);
@@ -114,8 +113,7 @@ TEST(BridgePathEstimate, HydraulicEmulatorEq32) {
   const BridgeScore s = run_bridge(feedforward::paper_eq32_path());
   EXPECT_EQ(s.samples, 1001);
   EXPECT_EQ(s.dynamic_samples, s.samples);
-  EXPECT_LT(s.error_p50, 1e-4);
-  EXPECT_LT(s.error_max, 5e-4);
+  EXPECT_LT(s.error_max, 2e-4);
 }
 
 }  // namespace

@@ -293,6 +293,9 @@ TEST(PoseEstimator, ValidateNamesTheBadField) {
   m.filter.max_step = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(validate(m), std::invalid_argument);
   m = EstimatorModel{};
+  m.noise.stamp = -1e-3;
+  EXPECT_THROW(validate(m), std::invalid_argument);
+  m = EstimatorModel{};
   m.payload_mass = -1.0;
   EXPECT_THROW(validate(m), std::invalid_argument);
 }

@@ -53,6 +53,8 @@ BridgeCore::BridgeCore(BridgeConfig config)
   estimator_model_.gravity_acceleration = config_.gravity_acceleration;
   estimator_model_.force_sensing = {true, config_.hydraulic.viscous_friction, config_.hydraulic.coulomb_friction,
                                     config_.hydraulic.coulomb_speed};
+  // The controller reports its last cycle's state, which the bridge stamps when it reads it.
+  estimator_model_.noise.stamp = config_.controller_cycle;
   estimation::validate(estimator_model_);
   const ActuatorLimits& lim = config_.mechanism.actuator;
   range_.length_min = lim.length_min;

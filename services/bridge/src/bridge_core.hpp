@@ -43,6 +43,9 @@ struct BridgeConfig {
   double payload_mass{0.0};               ///< at the centroid [kg], for the pose estimate
   bool gravity{false};
   double gravity_acceleration{9.81};
+  /// The servo controller's cycle: a status read is the state of its last cycle, up to this old; the pose
+  /// estimate takes its stamp as that uncertain [s].
+  double controller_cycle{1e-3};
   double command_timeout{0.2};            ///< [s], steady clock (the twin's default)
   double heartbeat_timeout{0.05};         ///< controller heartbeat unchanged this long -> FAULT [s]
   /// A measured length bit-identical this long -> the transducer is frozen (a live one dithers in its last

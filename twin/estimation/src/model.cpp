@@ -29,6 +29,7 @@ void validate(const EstimatorModel& model) {
   require(positive(n.length), "noise.length must be finite and > 0");
   require(positive(n.length_rate), "noise.length_rate must be finite and > 0");
   require(positive(n.force), "noise.force must be finite and > 0");
+  require(non_negative(n.stamp), "noise.stamp must be finite and >= 0");
   require(non_negative(n.acceleration_density), "noise.acceleration_density must be finite and >= 0");
   require(non_negative(n.angular_acceleration_density), "noise.angular_acceleration_density must be finite and >= 0");
   const FilterOptions& o = model.filter;

@@ -222,16 +222,18 @@ enum class Correction { applied, rejected };
 
 // Correction with the lengths and rates (Joseph form). Returns the normalised innovation squared in `nis`.
 Correction correct(const EstimatorModel& model, const Geometry& g, EstimatorState& s, const Measurement& m,
-                   double& nis) {
+                   const Vec3& length_acceleration, double& nis) {
   const BodyState b = body(s);
   const Vec6 y0 = detail::measured_quantities(g, b);
   Vec6 y;
   y << m.length, m.length_rate;
   const Vec6 innovation = y - y0;
   const Mat6x12 H = measurement_jacobian(g, b, y0);
+  const double ts = model.noise.stamp;
   Vec6 r;
-  r << Vec3::Constant(model.noise.length * model.noise.length),
-      Vec3::Constant(model.noise.length_rate * model.noise.length_rate);
+  r << (Vec3::Constant(model.noise.length * model.noise.length).array() + (ts * m.length_rate.array()).square()),
+      (Vec3::Constant(model.noise.length_rate * model.noise.length_rate).array() +
+       (ts * length_acceleration.array()).square());
   const Mat6 S = H * s.covariance * H.transpose() + Mat6(r.asDiagonal());
   const Eigen::LLT<Mat6> llt(S);
   if (llt.info() != Eigen::Success) {
@@ -271,14 +273,16 @@ Estimate update(const EstimatorModel& model, EstimatorState& state, const Measur
     // A repeat of the instant already estimated (a controller that has not yet produced a new sample).
     return state.converged ? filter_estimate(state, 0.0) : fallback(model, m.length, FallbackReason::starting);
   }
+  Vec3 length_acceleration = Vec3::Zero();
   if (restart_reason != FallbackReason::none) {
     if (!start(model, state, m, force)) return fallback(model, m.length, FallbackReason::no_solution);
   } else {
+    length_acceleration = (m.length_rate - state.length_rate) / (m.t - state.t);
     predict(model, g, state, m.t - state.t, force, m.length_rate);
   }
 
   double nis = 0.0;
-  if (correct(model, g, state, m, nis) == Correction::rejected) {
+  if (correct(model, g, state, m, length_acceleration, nis) == Correction::rejected) {
     if (++state.rejections_in_a_row > model.filter.innovation_rejections_max) {
       reset(state);
       return fallback(model, m.length, FallbackReason::diverged);

@@ -26,6 +26,10 @@ struct SensorNoise {
   double length{1e-5};       ///< measured actuator length [m]
   double length_rate{1e-4};  ///< measured length rate [m/s]
   double force{0.5};         ///< measured actuator force [N]; enters as process noise (the force is an input)
+  /// Uncertainty of a sample's instant: a controller that reports its last cycle's state, read later by the
+  /// host, is stamped up to a cycle late. It widens the length and rate noise by rate x this and
+  /// acceleration x this [s].
+  double stamp{0.0};
   /// Unmodelled accelerations (white noise densities): keep the filter from becoming certain of the twist it
   /// cannot see in the lengths, so that it keeps listening to the forces. [m/s^2/sqrt(Hz)], [rad/s^2/sqrt(Hz)]
   double acceleration_density{2e-3};
