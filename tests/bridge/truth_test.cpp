@@ -64,7 +64,7 @@ TEST(EmulatorTruth, IsThePlantTheBridgeMeasuresAtRestAndMoving) {
   auto emulator = tt::test::start_emulator("truth-emulator", kPort,
                                            {"--truth-rate", "500", "--domain", std::to_string(kDomain),
                                             "--profile-file", TT_LOCAL_PROFILE});
-  auto bridge = tt::test::start_bridge("truth-bridge", kDomain, kPort);
+  auto bridge = tt::test::start_bridge("truth-bridge", kDomain, kPort, {"--controller-period", "0.001"});
   RigPeer peer(kDomain);
   tt::dds::Participant participant(tt::test::dds_options(kDomain), "truth-test");
   TruthLog truth(participant);
@@ -72,6 +72,13 @@ TEST(EmulatorTruth, IsThePlantTheBridgeMeasuresAtRestAndMoving) {
       << bridge->output();
   EXPECT_TRUE(tt::test::wait_for_log(*emulator, "a test rig's truth for scoring, never read by the control path", 1s));
 
+  // The truth reader matched: the emulator's first sample arrived.
+  const auto matched_until = std::chrono::steady_clock::now() + 5s;
+  while (truth.samples().empty() && std::chrono::steady_clock::now() < matched_until) {
+    std::this_thread::sleep_for(10ms);
+    truth.drain();
+  }
+  ASSERT_FALSE(truth.samples().empty()) << "no truth from the emulator: " << emulator->output();
   // At rest: half a second of states and truth.
   std::vector<tt::RigState> rest;
   const auto rest_until = std::chrono::steady_clock::now() + 500ms;
@@ -144,10 +151,11 @@ TEST(EmulatorTruth, IsThePlantTheBridgeMeasuresAtRestAndMoving) {
     ++compared_moving;
   }
   ASSERT_GT(compared_moving, 200) << "500 Hz for most of the second (the ramp takes ~0.1 s to reach its rate)";
-  // A measurement is stamped at the middle of its Modbus read, after the controller step it reports (up to one
-  // 1 ms cycle earlier, more when that cycle runs late): at 10 mm/s 1 ms is 10 um.
+  // With --controller-period the bridge stamps a measurement at the controller cycle that took it (the heartbeat
+  // counts cycles), not at its Modbus read (up to a 1 ms cycle later, more when that cycle runs late): measured
+  // 2.3..6.3 um at 10 mm/s with it, 7.4..9.2 um without (stamped at the read). Bound: the dither and 1 ms.
   spdlog::info("moving at {} mm/s: bridge measurement vs truth at its stamp over {} states: max {:.1f} um", kRate * 1e3,
                compared_moving, worst_moving * 1e6);
-  EXPECT_LT(worst_moving, 2.0e-6 + kRate * 0.003);
+  EXPECT_LT(worst_moving, 2.0e-6 + kRate * 0.001);
   EXPECT_EQ(peer.latest()->mode(), tt::RIG_MODE_ENABLED) << peer.latest()->fault_text();
 }

@@ -26,6 +26,40 @@ TEST(Watches, HeartbeatFaultsOnlyAfterItsTimeoutAndDatesARepeatedMeasurementByIt
   EXPECT_FALSE(w.update(8, 240 * kMs, 5000));
 }
 
+// A controller cycling at 1 kHz read every 2 ms: each state is stamped at the instant of the cycle that took it.
+TEST(Watches, HeartbeatDatesAMeasurementByTheControllerCycleThatTookIt) {
+  HeartbeatWatch w(0.05, 1e-3);
+  const std::int64_t t0 = 1'000'000'000;  // cycle 65530 at t0 + 65530 ms; the register wraps on the way
+  std::uint16_t hb = 65530;
+  w.restart(hb, 0, t0 + 300'000);  // read 0.3 ms after that cycle: the earliest instant the reads allow so far
+  const std::int64_t first = w.measurement_stamp_ns();
+  for (int k = 1; k <= 5; ++k) {
+    hb = static_cast<std::uint16_t>(hb + 2);
+    // Later reads lag the cycle by 0.1 ms: the dating moves to the earlier offset (0.2 ms earlier).
+    EXPECT_FALSE(w.update(hb, k * 2 * kMs, t0 + k * 2 * kMs + 100'000));
+    EXPECT_NEAR(static_cast<double>(w.measurement_stamp_ns()), static_cast<double>(t0 + k * 2 * kMs + 100'000), 1e3);
+  }
+  EXPECT_EQ(first, t0 + 300'000);
+  // The controller's cycles ran late: the read at 12 ms finds the cycle of 11 ms, not that of 12 ms; the plant
+  // it reports is the plant at 11 ms.
+  hb = static_cast<std::uint16_t>(65530 + 11);
+  EXPECT_FALSE(w.update(hb, 12 * kMs, t0 + 12 * kMs + 100'000));
+  EXPECT_NEAR(static_cast<double>(w.measurement_stamp_ns()), static_cast<double>(t0 + 11 * kMs + 100'000), 1e3);
+  // Caught up: the next read is on time again. (Within 1 us: the offset may drift by 1e-4 of the time between
+  // reads.)
+  hb = static_cast<std::uint16_t>(65530 + 14);
+  EXPECT_FALSE(w.update(hb, 14 * kMs, t0 + 14 * kMs + 100'000));
+  EXPECT_NEAR(static_cast<double>(w.measurement_stamp_ns()), static_cast<double>(t0 + 14 * kMs + 100'000), 1e3);
+  // A controller restarted (heartbeat from 0): far behind the offset, the dating starts again from the read.
+  EXPECT_FALSE(w.update(0, 500 * kMs, t0 + 500 * kMs));
+  EXPECT_NEAR(static_cast<double>(w.measurement_stamp_ns()), static_cast<double>(t0 + 500 * kMs), 1e3);
+  // Without a period the stamp is the read's.
+  HeartbeatWatch plain(0.05);
+  plain.restart(1, 0, 123);
+  EXPECT_FALSE(plain.update(2, 2 * kMs, 456));
+  EXPECT_EQ(plain.measurement_stamp_ns(), 456);
+}
+
 TEST(Watches, RoundTripNeedsThreeSlowReadsOverItsTime) {
   RoundTripWatch w(0.01, 0.2);
   EXPECT_FALSE(w.update(0.02, 0));

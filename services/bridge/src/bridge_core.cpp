@@ -29,7 +29,8 @@ BridgeConfig validated(BridgeConfig config) {
       !(config.sensor_stale_time >= 0) || !(config.force_mismatch_max >= 0) || !(config.payload_mass >= 0) ||
       !(config.force_mismatch_moving_max >= 0) || !(config.following_error_max >= 0) ||
       !(config.round_trip_max >= 0) || !(config.command_fresh_time > 0) || !(config.following_error_time > 0) ||
-      !(config.round_trip_time > 0) || !(config.force_mismatch_time > 0))
+      !(config.round_trip_time > 0) || !(config.force_mismatch_time > 0) || !(config.controller_period >= 0) ||
+      !std::isfinite(config.controller_period))
     throw std::invalid_argument("bridge: timeouts must be > 0, thresholds and payload >= 0");
   return config;
 }
@@ -39,7 +40,7 @@ BridgeConfig validated(BridgeConfig config) {
 BridgeCore::BridgeCore(BridgeConfig config)
     : config_(validated(std::move(config))),
       follower_(config_.command_timeout),
-      heartbeat_(config_.heartbeat_timeout),
+      heartbeat_(config_.heartbeat_timeout, config_.controller_period),
       round_trip_(config_.round_trip_max, config_.round_trip_time),
       staleness_{StalenessWatch(0, config_.sensor_stale_time), StalenessWatch(1, config_.sensor_stale_time),
                  StalenessWatch(2, config_.sensor_stale_time)},

@@ -48,6 +48,9 @@ struct BridgeConfig {
   double controller_cycle{1e-3};
   double command_timeout{0.2};            ///< [s], steady clock (the twin's default)
   double heartbeat_timeout{0.05};         ///< controller heartbeat unchanged this long -> FAULT [s]
+  /// The controller's cycle period, when its heartbeat counts its cycles: a measurement is then stamped at the
+  /// instant of the cycle that took it (HeartbeatWatch), not at the read; 0: at the read [s].
+  double controller_period{0.0};
   /// A measured length bit-identical this long -> the transducer is frozen (a live one dithers in its last
   /// count) [s]; 0 disables the check.
   double sensor_stale_time{0.2};
@@ -109,7 +112,8 @@ class BridgeCore {
   /// watches; the registers to write.
   /// `read_round_trip_s` is how long the read of `status` took (request sent to reply decoded) [s]; 0 when
   /// unknown. The state's stamp is `stamp_ns`, the instant of the measurement, unless the controller's
-  /// heartbeat has not moved since the last read: a repeated measurement keeps its first stamp.
+  /// heartbeat has not moved since the last read (a repeated measurement keeps its first stamp), or the
+  /// controller's period is configured (the instant of the cycle that took it).
   [[nodiscard]] CycleOutput cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
                                   const modbus_map::Result<modbus_map::ControllerStatus>& status,
                                   double read_round_trip_s = 0.0);

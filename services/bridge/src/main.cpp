@@ -1,6 +1,7 @@
 // tt-bridge: the hardware bridge (DESIGN.md §1, §4). Talks Modbus/TCP to the rig's hydraulic servo controller
 // (or tt-rig-emulator) and publishes the same tt/rig/* topics as tt-twin, with RigDescription.backend hardware.
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +30,9 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --gravity               gravity along -z in the pose estimate
   --mechanism FILE        default: $TT_MECHANISM_FILE, else the paper's rig
   --heartbeat-timeout S   controller heartbeat unchanged this long faults (default 0.05)
+  --controller-period S   the controller's cycle period, when its heartbeat counts its cycles (tt-rig-emulator:
+                          1/its --rate): each state is stamped at the instant of the cycle that measured it, not
+                          at the read that fetched it; 0: at the read (default 0)
   --sensor-stale S        a measured length unchanged to the count this long faults; 0 off (default 0.2)
   --force-mismatch N      at rest, measured forces this far from the mechanism's statics for 0.1 s fault;
                           0 off (default 15)
@@ -74,6 +78,9 @@ int main(int argc, char** argv) {
     else if (env_mechanism != nullptr && *env_mechanism != '\0')
       options.core.mechanism = tt::load_mechanism(env_mechanism);
     options.core.heartbeat_timeout = args.positive("--heartbeat-timeout", options.core.heartbeat_timeout);
+    options.core.controller_period = args.number("--controller-period", options.core.controller_period);
+    if (!(options.core.controller_period >= 0.0) || !std::isfinite(options.core.controller_period))
+      throw std::invalid_argument("--controller-period: must be >= 0 (0: stamp at the read)");
     options.core.sensor_stale_time = args.number("--sensor-stale", options.core.sensor_stale_time);
     options.core.force_mismatch_max = args.number("--force-mismatch", options.core.force_mismatch_max);
     auto non_negative = [&args](const std::string& name, double fallback) {

@@ -1,5 +1,6 @@
 #include "watches.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <spdlog/fmt/fmt.h>
@@ -20,15 +21,42 @@ std::int32_t counts(double length) {
 }  // namespace
 
 void HeartbeatWatch::restart(std::uint16_t heartbeat, std::int64_t steady_ns, std::int64_t stamp_ns) {
+  dated_ = false;
   previous_ = heartbeat;
   changed_ns_ = steady_ns;
-  measurement_stamp_ns_ = stamp_ns;
+  measurement_stamp_ns_ = date(heartbeat, stamp_ns);
   valid_ = true;
+}
+
+std::int64_t HeartbeatWatch::date(std::uint16_t heartbeat, std::int64_t stamp_ns) {
+  if (!(period_s_ > 0)) return stamp_ns;
+  const auto period_ns = static_cast<double>(std::llround(period_s_ * 1e9));
+  if (!dated_) {
+    cycles_ = heartbeat;
+  } else {
+    cycles_ += static_cast<std::uint16_t>(heartbeat - previous_);  // modulo 2^16: the register wraps
+  }
+  const auto read_offset = stamp_ns - static_cast<std::int64_t>(std::llround(static_cast<double>(cycles_) * period_ns));
+  if (!dated_ || read_offset < offset_ns_ || static_cast<double>(read_offset - offset_ns_) * 1e-9 > kOffsetJump) {
+    offset_ns_ = read_offset;
+  } else {
+    offset_ns_ += static_cast<std::int64_t>(kOffsetDrift * static_cast<double>(stamp_ns - last_read_ns_));
+    offset_ns_ = std::min(offset_ns_, read_offset);
+  }
+  dated_ = true;
+  last_read_ns_ = stamp_ns;
+  return offset_ns_ + static_cast<std::int64_t>(std::llround(static_cast<double>(cycles_) * period_ns));
 }
 
 std::optional<Fault> HeartbeatWatch::update(std::uint16_t heartbeat, std::int64_t steady_ns, std::int64_t stamp_ns) {
   if (heartbeat != previous_ || !valid_) {
-    restart(heartbeat, steady_ns, stamp_ns);
+    if (!valid_) {
+      restart(heartbeat, steady_ns, stamp_ns);
+    } else {
+      measurement_stamp_ns_ = date(heartbeat, stamp_ns);
+      previous_ = heartbeat;
+      changed_ns_ = steady_ns;
+    }
     return std::nullopt;
   }
   if (seconds(steady_ns - changed_ns_) <= timeout_s_) return std::nullopt;

@@ -11,10 +11,18 @@
 namespace tt::bridge {
 
 /// The controller's heartbeat register must change within `timeout_s`. It also dates the measurement: a status
-/// whose heartbeat has not moved is a repeat of one already taken and keeps that one's stamp.
+/// whose heartbeat has not moved is a repeat of one already taken and keeps that one's stamp. With the
+/// controller's cycle period known (`controller_period_s` > 0: the heartbeat counts its cycles), a measurement is
+/// dated by its heartbeat: the instant of cycle n is offset + n P, the offset the earliest one the reads allow
+/// (read stamp - n P, at its minimum; it may grow by kOffsetDrift per second, for a controller clock that runs
+/// slow, and jumps when a read is later than kOffsetJump behind it: a restart). A controller cycle that ran late
+/// then reports the plant at the instant it stands for, not at the read that fetched it.
 class HeartbeatWatch {
  public:
-  explicit HeartbeatWatch(double timeout_s) : timeout_s_(timeout_s) {}
+  explicit HeartbeatWatch(double timeout_s, double controller_period_s = 0.0)
+      : timeout_s_(timeout_s), period_s_(controller_period_s) {}
+  static constexpr double kOffsetDrift = 1e-4;  ///< [s/s]
+  static constexpr double kOffsetJump = 0.05;   ///< [s]
   void restart(std::uint16_t heartbeat, std::int64_t steady_ns, std::int64_t stamp_ns);
   void reset(std::int64_t steady_ns) { changed_ns_ = steady_ns; }
   [[nodiscard]] std::optional<Fault> update(std::uint16_t heartbeat, std::int64_t steady_ns, std::int64_t stamp_ns);
@@ -22,11 +30,20 @@ class HeartbeatWatch {
   [[nodiscard]] std::int64_t measurement_stamp_ns() const { return measurement_stamp_ns_; }
 
  private:
+  /// The stamp of a status whose heartbeat moved, read at `stamp_ns`.
+  [[nodiscard]] std::int64_t date(std::uint16_t heartbeat, std::int64_t stamp_ns);
+
   double timeout_s_;
+  double period_s_;
   std::uint16_t previous_{0};
   std::int64_t changed_ns_{0};
   std::int64_t measurement_stamp_ns_{0};
   bool valid_{false};
+  // dating by the heartbeat
+  bool dated_{false};
+  std::int64_t cycles_{0};          ///< the heartbeat unwrapped
+  std::int64_t offset_ns_{0};       ///< instant of cycle 0 [ns, the stamps' clock]
+  std::int64_t last_read_ns_{0};
 };
 
 /// A link that still answers, but later than the control rate can use: every read slower than `max_s` for
