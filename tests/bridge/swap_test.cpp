@@ -244,9 +244,12 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
 constexpr double kTwinTrackingBound = 0.0010;      // [m] servo twin, truth vs path: worst 0.30 mm (starved), else 0.08
 constexpr double kBridgeTrackingBound = 0.0010;    // [m] hydraulic emulator, truth vs path: worst 0.25 mm
 constexpr double kTruthAgreementBound = 0.0010;    // [m] truth vs truth at the same goal time: worst 0.37 mm
-constexpr double kEstimateErrorBound = 0.025;      // [m] each rig's estimate vs its own truth: worst 18.3 mm (the
-                                                   // quasi-static estimate; the platform sways off A = I)
+// Each rig's pose estimate (tt::estimation, the model-based one) vs its own truth: worst twin 0.04 mm, bridge
+// 1.59 mm in 2 runs at load 6 (the quasi-static estimate was 18.3 mm off on both: the platform sways off A = I).
+constexpr double kTwinEstimateErrorBound = 0.0002;   // [m]
+constexpr double kBridgeEstimateErrorBound = 0.004;  // [m]
 constexpr double kEstimateAgreementBound = 0.005;  // [m] estimate vs estimate at the same goal time: worst 1.9 mm
+                                                   // (quasi-static), 1.44 mm (model-based)
 constexpr std::size_t kSamplesMin = 500;           // of 1000 at 500 Hz over 2 s; worst 762 (tt-twin starved)
 
 TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
@@ -271,8 +274,8 @@ TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
                bridge.score.following_error_change_m.max * 1e3);
   EXPECT_LT(twin.score.max_error_m, kTwinTrackingBound);
   EXPECT_LT(bridge.score.max_error_m, kBridgeTrackingBound);
-  EXPECT_LT(twin.score.estimate_error_m.max, kEstimateErrorBound);
-  EXPECT_LT(bridge.score.estimate_error_m.max, kEstimateErrorBound);
+  EXPECT_LT(twin.score.estimate_error_m.max, kTwinEstimateErrorBound);
+  EXPECT_LT(bridge.score.estimate_error_m.max, kBridgeEstimateErrorBound);
   // Like with like, at the same goal time: truth against truth, estimate against estimate.
   int truths = 0;
   int estimates = 0;
