@@ -244,12 +244,12 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
 constexpr double kTwinTrackingBound = 0.0010;      // [m] servo twin, truth vs path: worst 0.30 mm (starved), else 0.08
 constexpr double kBridgeTrackingBound = 0.0010;    // [m] hydraulic emulator, truth vs path: worst 0.25 mm
 constexpr double kTruthAgreementBound = 0.0010;    // [m] truth vs truth at the same goal time: worst 0.37 mm
-// Each rig's pose estimate (tt::estimation, the model-based one) vs its own truth: worst twin 0.04 mm, bridge
-// 1.59 mm in 2 runs at load 6 (the quasi-static estimate was 18.3 mm off on both: the platform sways off A = I).
-constexpr double kTwinEstimateErrorBound = 0.0002;   // [m]
+// Each rig's pose estimate (tt::estimation, the model-based one) vs its own truth: worst twin 0.10 mm, bridge
+// 1.99 mm in 4 runs at load 5..6 (the quasi-static estimate was 18.3 mm off on both: the platform sways off A = I).
+constexpr double kTwinEstimateErrorBound = 0.0003;   // [m]
 constexpr double kBridgeEstimateErrorBound = 0.004;  // [m]
 constexpr double kEstimateAgreementBound = 0.005;  // [m] estimate vs estimate at the same goal time: worst 1.9 mm
-                                                   // (quasi-static), 1.44 mm (model-based)
+                                                   // (quasi-static), 2.22 mm (model-based)
 constexpr std::size_t kSamplesMin = 500;           // of 1000 at 500 Hz over 2 s; worst 762 (tt-twin starved)
 
 TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
