@@ -172,7 +172,7 @@ ordered refusal(const std::string& error, const json* request) {
   return out;
 }
 
-ordered answer(const std::string& line, const Mechanism& configured) {
+ordered answer_json(const std::string& line, const Mechanism& configured) {
   json request;
   try {
     request = json::parse(line);
@@ -191,6 +191,10 @@ ordered answer(const std::string& line, const Mechanism& configured) {
 }
 
 }  // namespace
+
+std::string kinematics_answer(const std::string& line, const Mechanism& configured) {
+  return answer_json(line, configured).dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 int run_kinematics(const Args& args) {
   Mechanism mechanism = paper_mechanism();
@@ -213,7 +217,7 @@ int run_kinematics(const Args& args) {
   std::string line;
   while (std::getline(std::cin, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string out = answer(line, mechanism).dump(-1, ' ', false, json::error_handler_t::replace);
+    const std::string out = kinematics_answer(line, mechanism);
     std::fwrite(out.data(), 1, out.size(), stdout);
     std::fputc('\n', stdout);
     std::fflush(stdout);  // one answer per line, now: a script waits for it before sending the next

@@ -7,6 +7,10 @@
 #include <string_view>
 #include <vector>
 
+namespace tt {
+struct Mechanism;
+}
+
 namespace tt::ttctl {
 
 /// The arguments after the subcommand name.
@@ -25,6 +29,9 @@ struct UsageError : std::invalid_argument {
 
 /// `ttctl kinematics [--mechanism FILE]`: offline IK/FK, JSON lines on stdin -> JSON lines on stdout.
 int run_kinematics(const Args& args);
+/// The answer line of `ttctl kinematics` to one request line (no newline): {"ok":true,...} or {"ok":false,
+/// "error":...}; never throws for any line (tests/fuzz fuzzes it).
+std::string kinematics_answer(const std::string& line, const Mechanism& configured);
 
 #if TT_WITH_DDS
 // The DDS subcommands; each one's --help says its options and exit statuses.

@@ -25,6 +25,8 @@ json read_json_object(const std::filesystem::path& file) {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
     throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
+  } catch (const json::out_of_range& e) {  // a number beyond double, e.g. 1e999
+    throw std::invalid_argument(file.string() + ": a number out of range (not finite): " + e.what());
   }
   if (!j.is_object()) fail(file, "(top level)", "must be an object");
   return j;

@@ -262,6 +262,8 @@ Scenario parse_scenario(std::string_view json_text) {
     j = json::parse(json_text);
   } catch (const json::parse_error& e) {
     fail("scenario", std::string("not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {  // a number beyond double, e.g. 1e999
+    fail("scenario", std::string("a number out of range (not finite): ") + e.what());
   }
   const std::string root = "scenario";
   only_members(j, root,
