@@ -8,9 +8,11 @@ fuzzer="$1" prefix="$2" seconds="$3" corpus="$4" seeds="$5"
 name="$(basename "$fuzzer")"
 mkdir -p "$prefix" "$corpus"
 log="$(mktemp)"
-trap 'rm -f "$log"' EXIT
+# libFuzzer ends without running static destructors: a harness's temporary files go into a folder of this run.
+scratch="$(mktemp -d)"
+trap 'rm -rf "$log" "$scratch"' EXIT
 before="$(ls "$prefix" | wc -l)"
-"$fuzzer" -max_total_time="$seconds" -timeout=2 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+TMPDIR="$scratch" "$fuzzer" -max_total_time="$seconds" -timeout=2 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
   -artifact_prefix="$prefix" "$corpus" "$seeds" >"$log" 2>&1
 status=$?
 tail -n 40 "$log"
