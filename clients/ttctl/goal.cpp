@@ -140,7 +140,7 @@ struct FollowResult {
 
 // A refusal that says the loop is still coming up: --wait-ready sends the goal again.
 bool refused_as_not_ready(const tt::GoalStatus& status) {
-  return status.state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(status.reason());
+  return tt::msgs::refused_until_ready(status);
 }
 
 // Prints every status of `goal_id` as a JSON line: until the first one (bounded by first_deadline), then, when

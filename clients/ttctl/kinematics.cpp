@@ -160,7 +160,9 @@ ordered serve(const json& request, const Mechanism& configured) {
   out["f"] = array(loading.force);
   out["tension"] = array(loading.tension);
   out["within_limits"] = verdict.ok;
-  out["violations"] = verdict.violations;
+  json names = json::array();
+  for (const LimitViolation& v : verdict.violations) names.push_back(name(v));
+  out["violations"] = std::move(names);
   return out;
 }
 

@@ -10,15 +10,13 @@
 namespace tt {
 namespace {
 
-bool has(const WorkspaceVerdict& v, const std::string& name) {
-  return std::find(v.violations.begin(), v.violations.end(), name) != v.violations.end();
+// By the name ttctl reports ("stroke_max[1]"), which is the violation's limit and member.
+bool has(const WorkspaceVerdict& v, const std::string& wanted) {
+  return std::any_of(v.violations.begin(), v.violations.end(),
+                     [&](const LimitViolation& x) { return name(x) == wanted; });
 }
 
-std::string list(const WorkspaceVerdict& v) {
-  std::string out;
-  for (const auto& s : v.violations) out += s + " ";
-  return out;
-}
+std::string list(const WorkspaceVerdict& v) { return names(v.violations, " "); }
 
 TEST(Workspace, HomePoseIsInsideEveryLimit) {
   const WorkspaceVerdict v = check_workspace(paper_mechanism(), Vec3(0, 0, 0.4));
@@ -54,6 +52,28 @@ TEST(Workspace, StrokeViolationsAreNamedPerActuator) {
   const WorkspaceVerdict low = check_workspace(tight, Vec3(0, 0, 0.4));  // lengths 0.789 m
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(has(low, "stroke_min[" + std::to_string(i) + "]")) << list(low);
   EXPECT_FALSE(has(low, "stroke_max[0]"));
+}
+
+// The violation is data, not text: which limit, which actuator, the value against the closed-form IK (eq. 30)
+// and the bound it broke.
+TEST(Workspace, ViolationsCarryTheValueAndTheBoundTheyBroke) {
+  const Mechanism m = paper_mechanism();
+  const Vec3 high(0, 0, 1.3);
+  const Loading ik = inverse_kinematics(m, high);
+  const WorkspaceVerdict v = check_workspace(m, high);
+  int strokes = 0;
+  for (const LimitViolation& x : v.violations) {
+    if (x.limit != Limit::stroke_max) continue;
+    ++strokes;
+    ASSERT_GE(x.index, 0);
+    ASSERT_LT(x.index, 3);
+    EXPECT_EQ(x.quantity, Quantity::length);
+    EXPECT_NEAR(x.value, ik.length[x.index], 1e-12);
+    EXPECT_EQ(x.bound, m.actuator.length_max);
+    EXPECT_GT(x.value, x.bound);
+    EXPECT_NE(describe(x).find("> length_max"), std::string::npos) << describe(x);
+  }
+  EXPECT_EQ(strokes, 3);
 }
 
 TEST(Workspace, UpwardLoadBeyondThreeKZNamesForceMin) {
@@ -105,7 +125,8 @@ TEST(Workspace, UnstableAndUnconvergedEquilibriaAreNamed) {
   s.converged = false;
   const WorkspaceVerdict none = check_equilibrium(m, s);
   EXPECT_FALSE(none.ok);
-  EXPECT_EQ(none.violations, std::vector<std::string>{"no_equilibrium"});
+  ASSERT_EQ(none.violations.size(), 1u);
+  EXPECT_EQ(none.violations[0].limit, Limit::no_equilibrium);
   EXPECT_TRUE(has(check_workspace(m, Vec3(NAN, 0, 0.4)), "no_equilibrium"));
 }
 

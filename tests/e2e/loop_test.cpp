@@ -93,9 +93,9 @@ class ControlLoop : public ::testing::Test {
       last_status_.reset();
       goals_->write(goal);
       if (!loop_->run_until([this] { return last_status_.has_value(); }, 5s)) return;
-      const std::string& why = last_status_->reason();
-      const bool not_ready = why.rfind("no rig", 0) == 0 || why.rfind("no IK service ready", 0) == 0 ||
-                             (retry_disabled && why.rfind("the rig is disabled", 0) == 0);
+      const tt::GoalReason why = last_status_->reason_code();
+      const bool not_ready = why == tt::GOAL_REASON_NO_RIG || why == tt::GOAL_REASON_NO_IK ||
+                             (retry_disabled && why == tt::GOAL_REASON_RIG_DISABLED);
       if (last_status_->state() != tt::GOAL_STATE_REJECTED || !not_ready) return;
       loop_->run_until([] { return false; }, 200ms);
     }

@@ -143,7 +143,7 @@ class FaultMatrix : public ::testing::Test {
       status_.reset();
       goals_->write(goal);
       ASSERT_TRUE(loop_->run_until([this] { return status_.has_value(); }, 10s)) << "no answer to the goal\n" << logs();
-      if (!(status_->state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(status_->reason()))) break;
+      if (!tt::msgs::refused_until_ready(*status_)) break;
       ASSERT_LT(Clock::now(), give_up) << "the loop was not ready: " << status_->reason() << "\n" << logs();
       loop_->run_until([] { return false; }, 200ms);
     }
@@ -216,6 +216,11 @@ class FaultMatrix : public ::testing::Test {
                                << (status_ ? std::to_string(static_cast<int>(status_->state())) : "none") << ")\n"
                                << logs();
       EXPECT_FALSE(status_->reason().empty());
+      // The abort says why as a code a client can act on: the rig left ENABLED or went silent, or tt-ik is gone.
+      const tt::GoalReason code = status_->reason_code();
+      EXPECT_TRUE(code == tt::GOAL_REASON_RIG_FAULT || code == tt::GOAL_REASON_RIG_SILENT ||
+                  code == tt::GOAL_REASON_IK_LOST || code == tt::GOAL_REASON_LOOP_STALLED)
+          << static_cast<int>(code) << ": " << status_->reason();
     }
     if (!rig_gone) {
       ASSERT_TRUE(last_state_) << logs();

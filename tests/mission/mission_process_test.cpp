@@ -90,7 +90,7 @@ class MissionBeforeIk : public ::testing::Test {
 
   [[nodiscard]] bool refused_as_not_ready() const {
     for (const tt::GoalStatus& s : history_)
-      if (s.state() == tt::GOAL_STATE_REJECTED && s.reason().rfind("no IK service ready", 0) == 0) return true;
+      if (s.state() == tt::GOAL_STATE_REJECTED && s.reason_code() == tt::GOAL_REASON_NO_IK) return true;
     return false;
   }
   [[nodiscard]] std::optional<tt::GoalStatus> final_status() const {

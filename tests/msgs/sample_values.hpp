@@ -31,6 +31,7 @@ constexpr std::uint32_t enum_size(tt::Backend) { return 2; }
 constexpr std::uint32_t enum_size(tt::ActuatorModel) { return 3; }
 constexpr std::uint32_t enum_size(tt::GoalKind) { return 6; }
 constexpr std::uint32_t enum_size(tt::GoalState) { return 6; }
+constexpr std::uint32_t enum_size(tt::GoalReason) { return tt::GOAL_REASON_INTERNAL + 1U; }
 constexpr std::uint32_t enum_size(tt::IkReason) { return 12; }
 constexpr std::uint32_t enum_size(tt::RigMode) { return 4; }
 constexpr std::uint32_t enum_size(tt::PoseEstimate) { return 3; }
@@ -68,8 +69,8 @@ template <class F> void for_each_field(const tt::Goal*, F&& f) {
   TT_FIELD(payload_mass);
 }
 template <class F> void for_each_field(const tt::GoalStatus*, F&& f) {
-  TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(state); TT_FIELD(reason); TT_FIELD(progress); TT_FIELD(duration);
-  TT_FIELD(first_failing_time); TT_FIELD(start_stamp_ns);
+  TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(state); TT_FIELD(reason_code); TT_FIELD(reason);
+  TT_FIELD(progress); TT_FIELD(duration); TT_FIELD(first_failing_time); TT_FIELD(start_stamp_ns);
 }
 template <class F> void for_each_field(const tt::Setpoint*, F&& f) {
   TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(position_base); TT_FIELD(velocity_base);

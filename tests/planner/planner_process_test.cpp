@@ -118,7 +118,7 @@ class PlannerIkGate : public ::testing::Test {
       goals_->write(goal);
       if (!loop_->run_until([&] { return statuses_by_goal_.contains(goal.goal_id()); }, 5s)) return std::nullopt;
       const tt::GoalStatus first = statuses_by_goal_.at(goal.goal_id()).front();
-      if (first.state() != tt::GOAL_STATE_REJECTED || !starts_with(first.reason(), "no rig") ||
+      if (first.state() != tt::GOAL_STATE_REJECTED || first.reason_code() != tt::GOAL_REASON_NO_RIG ||
           std::chrono::steady_clock::now() > give_up)
         return first;
       loop_->run_until([] { return false; }, 100ms);
@@ -130,7 +130,7 @@ class PlannerIkGate : public ::testing::Test {
     const auto give_up = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       std::optional<tt::GoalStatus> s = answer(goal);
-      if (!s || s->state() != tt::GOAL_STATE_REJECTED || !starts_with(s->reason(), "no IK service ready") ||
+      if (!s || s->state() != tt::GOAL_STATE_REJECTED || s->reason_code() != tt::GOAL_REASON_NO_IK ||
           std::chrono::steady_clock::now() > give_up)
         return s;
       refusals_.push_back(s->reason());
@@ -196,6 +196,7 @@ TEST_F(PlannerIkGate, WithNoIkServiceAGoalIsRejectedSayingSoAndNoSetpointIsPlann
   ASSERT_TRUE(s) << planner_->output();
   EXPECT_EQ(s->state(), tt::GOAL_STATE_REJECTED);
   EXPECT_EQ(s->reason(), "no IK service ready: no tt/health received yet from tt-ik (is it running on this domain?)");
+  EXPECT_EQ(s->reason_code(), tt::GOAL_REASON_NO_IK);
   EXPECT_EQ(s->start_stamp_ns(), 0);
 }
 
@@ -207,6 +208,7 @@ TEST_F(PlannerIkGate, AGoalIsRejectedWhileTtIkIsStartingAndAcceptedOnceItRuns) {
   ASSERT_TRUE(refused) << planner_->output();
   EXPECT_EQ(refused->state(), tt::GOAL_STATE_REJECTED);
   EXPECT_EQ(refused->reason(), "no IK service ready: tt-ik is starting (waiting for the rig description)");
+  EXPECT_EQ(refused->reason_code(), tt::GOAL_REASON_NO_IK);
 
   fake_ik_health(tt::PROCESS_MODE_RUNNING, "");
   const std::optional<tt::GoalStatus> accepted = answer(hold("once-running", 0.5));
@@ -220,6 +222,7 @@ TEST_F(PlannerIkGate, AGoalIsRejectedWhileTtIkIsStartingAndAcceptedOnceItRuns) {
   ASSERT_TRUE(after);
   EXPECT_EQ(after->state(), tt::GOAL_STATE_REJECTED);
   EXPECT_EQ(after->reason(), "no IK service ready: tt-ik stopped");
+  EXPECT_EQ(after->reason_code(), tt::GOAL_REASON_NO_IK);
 }
 
 TEST_F(PlannerIkGate, AnIkServiceWhoseHealthWriterGoesAwayAbortsTheRunningGoal) {
@@ -259,6 +262,7 @@ TEST_F(PlannerIkGate, TheNewestIkInstanceDecidesSoARestartedOneMustBeRunningFirs
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->state(), tt::GOAL_STATE_REJECTED);
   EXPECT_EQ(refused->reason(), "no IK service ready: tt-ik is starting (waiting for the rig description)");
+  EXPECT_EQ(refused->reason_code(), tt::GOAL_REASON_NO_IK);
 
   h.mode(tt::PROCESS_MODE_RUNNING);
   h.last_error("");

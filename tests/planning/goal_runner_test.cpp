@@ -64,6 +64,7 @@ TEST(GoalRunner, GoalOutsideTheWorkspaceIsRejectedWithoutAnySetpoint) {
   EXPECT_EQ(u.state, GoalState::rejected);
   EXPECT_GT(u.first_failing_time, 0.0);
   EXPECT_NE(u.reason.find("stroke_max"), std::string::npos) << u.reason;
+  EXPECT_EQ(u.reason_code, GoalReason::out_of_workspace);
   EXPECT_FALSE(runner.busy());
   EXPECT_FALSE(runner.setpoint_at(kPeriod));
 }
@@ -90,6 +91,7 @@ TEST(GoalRunner, CancelBrakesSmoothlyAndEndsCancelledAtRest) {
   const std::optional<GoalUpdate> done = runner.take_finished();
   ASSERT_TRUE(done);
   EXPECT_EQ(done->state, GoalState::cancelled);
+  EXPECT_EQ(done->reason_code, GoalReason::cancelled);
 }
 
 TEST(GoalRunner, TrackingErrorOverTheBoundAborts) {
@@ -106,6 +108,7 @@ TEST(GoalRunner, TrackingErrorOverTheBoundAborts) {
   ASSERT_TRUE(aborted);
   EXPECT_EQ(aborted->state, GoalState::aborted);
   EXPECT_NE(aborted->reason.find("tracking error"), std::string::npos);
+  EXPECT_EQ(aborted->reason_code, GoalReason::tracking_error);
   EXPECT_FALSE(runner.busy());
   EXPECT_FALSE(runner.setpoint_at(2 * kPeriod));
 }

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "tt/core/kinematics.hpp"
@@ -36,6 +38,12 @@ TEST(PathCheck, RejectsAPathLeavingTheStrokeAtTheFirstFailingTime) {
   const PathCheck check = check_path(mechanism, path);
   ASSERT_FALSE(check.ok);
   EXPECT_NE(check.reason.find("stroke_max"), std::string::npos) << check.reason;
+  ASSERT_FALSE(check.violations.empty());
+  for (const LimitViolation& v : check.violations) {
+    EXPECT_EQ(v.limit, Limit::stroke_max) << describe(v);
+    EXPECT_GT(v.value, v.bound);
+    EXPECT_EQ(v.bound, mechanism.actuator.length_max);
+  }
   // The failing time is the first sample whose lengths pass length_max, within one sampling step.
   const double dt = 0.002;
   const Vec3 l_fail = inverse_kinematics(mechanism, path.sample(check.t_fail).position).length;
@@ -48,7 +56,12 @@ TEST(PathCheck, RejectsACircleTooFastForTheActuators) {
   const Mechanism mechanism = paper_mechanism();
   const PathCheck check = check_path(mechanism, plan_periodic({0, 0, 0.4}, paper_eq31_goal(0.2, 1), MotionLimits{}));
   ASSERT_FALSE(check.ok);
-  EXPECT_NE(check.reason.find("actuator"), std::string::npos) << check.reason;
+  ASSERT_FALSE(check.violations.empty()) << check.reason;
+  for (const LimitViolation& v : check.violations) {
+    EXPECT_TRUE(v.limit == Limit::speed_max || v.limit == Limit::acceleration_max) << describe(v);
+    EXPECT_GT(std::abs(v.value), v.bound) << describe(v);
+  }
+  EXPECT_EQ(check.reason, describe(check.violations.front()));
 }
 
 TEST(PathCheck, RejectsNonFiniteGoals) {

@@ -72,6 +72,7 @@ const std::map<std::string, std::vector<std::string>>& idl_enums() {
 std::string idl_type_name(tt::Backend) { return "Backend"; }
 std::string idl_type_name(tt::ActuatorModel) { return "ActuatorModel"; }
 std::string idl_type_name(tt::GoalKind) { return "GoalKind"; }
+std::string idl_type_name(tt::GoalReason) { return "GoalReason"; }
 std::string idl_type_name(tt::GoalState) { return "GoalState"; }
 std::string idl_type_name(tt::IkReason) { return "IkReason"; }
 std::string idl_type_name(tt::RigMode) { return "RigMode"; }
@@ -167,11 +168,12 @@ template <class Enum> void expect_enum_names_follow_idl() {
 }
 
 TEST(MsgJson, EnumNamesAreTheIdlEnumeratorsInLowerCaseWithoutPrefix) {
-  ASSERT_EQ(idl_enums().size(), 9U) << "an IDL enum was added: give it names in msgjson and a line here";
+  ASSERT_EQ(idl_enums().size(), 10U) << "an IDL enum was added: give it names in msgjson and a line here";
   expect_enum_names_follow_idl<tt::Backend>();
   expect_enum_names_follow_idl<tt::ActuatorModel>();
   expect_enum_names_follow_idl<tt::GoalKind>();
   expect_enum_names_follow_idl<tt::GoalState>();
+  expect_enum_names_follow_idl<tt::GoalReason>();
   expect_enum_names_follow_idl<tt::IkReason>();
   expect_enum_names_follow_idl<tt::RigMode>();
   expect_enum_names_follow_idl<tt::PoseEstimate>();
@@ -183,6 +185,7 @@ TEST(MsgJson, EnumNamesAreTheIdlEnumeratorsInLowerCaseWithoutPrefix) {
   EXPECT_EQ(tt::msgjson::to_name(tt::GOAL_KIND_CIRCLE_EQ31), "circle_eq31");
   EXPECT_EQ(tt::msgjson::to_name(tt::GOAL_STATE_CANCELLED), "cancelled");
   EXPECT_EQ(tt::msgjson::to_name(tt::IK_REASON_NEAR_SINGULARITY), "near_singularity");
+  EXPECT_EQ(tt::msgjson::to_name(tt::GOAL_REASON_OUT_OF_WORKSPACE), "out_of_workspace");
 }
 
 TEST(MsgJson, HeaderIsStampSeqWriterId) {

@@ -64,10 +64,12 @@ class LoopThread {
   std::thread thread_;
 };
 
-tt::GoalStatus status_of(const tt::Goal& goal, tt::GoalState state, const std::string& reason = {}) {
+tt::GoalStatus status_of(const tt::Goal& goal, tt::GoalState state, const std::string& reason = {},
+                         tt::GoalReason code = tt::GOAL_REASON_NONE) {
   tt::GoalStatus status;
   status.goal_id(goal.goal_id());
   status.state(state);
+  status.reason_code(code);
   status.reason(reason);
   status.first_failing_time(-1.0);
   return status;
@@ -239,7 +241,8 @@ TEST(TtctlGoal, CircleDefaultsAreThePapersEq31AndAcceptedExitsZero) {
 
 TEST(TtctlGoal, RejectedExitsNonZeroWithTheReason) {
   FakePlanner planner{63, [](const tt::Goal& g) {
-                        auto s = status_of(g, tt::GOAL_STATE_REJECTED, "outside the workspace: cable slack");
+                        auto s = status_of(g, tt::GOAL_STATE_REJECTED, "outside the workspace: cable slack",
+                                                 tt::GOAL_REASON_OUT_OF_WORKSPACE);
                         s.first_failing_time(0.25);
                         return std::vector{s};
                       }};
@@ -298,7 +301,7 @@ TEST(TtctlGoal, WaitReadySendsTheGoalAgainWhileTheLoopIsNotReady) {
   {
     std::atomic<int> seen{0};
     FakePlanner planner{179, [&](const tt::Goal& g) {
-                          return std::vector{++seen <= 2 ? status_of(g, tt::GOAL_STATE_REJECTED, not_ready)
+                          return std::vector{++seen <= 2 ? status_of(g, tt::GOAL_STATE_REJECTED, not_ready, tt::GOAL_REASON_NO_IK)
                                                          : status_of(g, tt::GOAL_STATE_ACCEPTED)};
                         }};
     const auto run = ttctl(179, {"goal", "hold", "--id", "when-ready", "--wait-ready", "10", "--timeout", "10"});
@@ -311,7 +314,7 @@ TEST(TtctlGoal, WaitReadySendsTheGoalAgainWhileTheLoopIsNotReady) {
   }
   {
     FakePlanner planner{179, [&](const tt::Goal& g) {
-                          return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready)};
+                          return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready, tt::GOAL_REASON_NO_IK)};
                         }};
     const auto run = ttctl(179, {"goal", "hold", "--id", "never-ready", "--wait-ready", "0.5", "--timeout", "10"});
     EXPECT_EQ(run.exit_status, 4) << run.err;
@@ -321,9 +324,21 @@ TEST(TtctlGoal, WaitReadySendsTheGoalAgainWhileTheLoopIsNotReady) {
     EXPECT_EQ(lines[0].at("reason"), not_ready);
     EXPECT_GE(planner.goals().size(), 2U);
   }
+  {
+    // The code decides, not the text: the same words with a code that is not "not ready" are the final answer.
+    FakePlanner planner{179, [&](const tt::Goal& g) {
+                          return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready, tt::GOAL_REASON_INVALID_GOAL)};
+                        }};
+    const auto run = ttctl(179, {"goal", "hold", "--id", "coded", "--wait-ready", "10", "--timeout", "10"});
+    EXPECT_EQ(run.exit_status, 4) << run.err;
+    EXPECT_EQ(planner.goals().size(), 1U);
+    const auto lines = json_lines(run);
+    ASSERT_EQ(lines.size(), 1U) << run.out;
+    EXPECT_EQ(lines[0].at("reason_code"), "invalid_goal");
+  }
   // Without --wait-ready the first refusal is the answer, as before.
   FakePlanner planner{179, [&](const tt::Goal& g) {
-                        return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready)};
+                        return std::vector{status_of(g, tt::GOAL_STATE_REJECTED, not_ready, tt::GOAL_REASON_NO_IK)};
                       }};
   const auto run = ttctl(179, {"goal", "hold", "--id", "no-retry", "--timeout", "10"});
   EXPECT_EQ(run.exit_status, 4) << run.err;

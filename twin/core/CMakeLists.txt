@@ -1,10 +1,11 @@
-# tt_core: the mechanism model, closed-form kinematics, loaded statics and the workspace check.
+# tt_core: the mechanism model, closed-form kinematics, loaded statics, the limit checks and the workspace check.
 # Eigen only in its interface; nlohmann_json is a private detail of the mechanism-file loader.
 add_library(tt_core
   src/mechanism.cpp
   src/mechanism_file.cpp
   src/kinematics.cpp
   src/statics.cpp
+  src/limits.cpp
   src/workspace.cpp
   src/trajectory.cpp)
 add_library(tt::core ALIAS tt_core)

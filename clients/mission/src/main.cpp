@@ -327,7 +327,7 @@ class Mission {
       // raced (two writers, no order between them) and the planner has not seen the enabled state yet; "no IK
       // service ready": tt-ik is not up, or still waits for the rig description.
       const std::string& why = status_->reason();
-      const bool not_ready = status_->state() == tt::GOAL_STATE_REJECTED && tt::msgs::refused_until_ready(why);
+      const bool not_ready = tt::msgs::refused_until_ready(*status_);
       if (!not_ready) break;
       if (why != last_not_ready) node_.log().info("goal '{}' refused for now, sending it again: {}", goal_id_, why);
       last_not_ready = why;

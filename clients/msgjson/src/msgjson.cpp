@@ -49,7 +49,7 @@ template <class F> void fields(const tt::Goal*, F&& f) {
   TT_FIELD(payload_mass);
 }
 template <class F> void fields(const tt::GoalStatus*, F&& f) {
-  TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(state); TT_FIELD(reason); TT_FIELD(progress); TT_FIELD(duration);
+  TT_FIELD(header); TT_FIELD(goal_id); TT_FIELD(state); TT_FIELD(reason_code); TT_FIELD(reason); TT_FIELD(progress); TT_FIELD(duration);
   TT_FIELD(first_failing_time); TT_FIELD(start_stamp_ns);
 }
 template <class F> void fields(const tt::Setpoint*, F&& f) {
@@ -206,6 +206,10 @@ constexpr std::string_view kBackend[] = {"twin", "hardware"};
 constexpr std::string_view kActuatorModel[] = {"rigid", "servo", "hydraulic"};
 constexpr std::string_view kGoalKind[] = {"circle_eq31", "line_eq32", "move_to", "waypoints", "hold", "cancel"};
 constexpr std::string_view kGoalState[] = {"accepted", "rejected", "executing", "succeeded", "aborted", "cancelled"};
+constexpr std::string_view kGoalReason[] = {"none",          "no_rig",           "rig_disabled",   "no_ik",
+                                           "rig_not_ready", "busy",             "invalid_goal",   "out_of_workspace",
+                                           "rig_fault",     "rig_silent",       "loop_stalled",   "ik_lost",
+                                           "tracking_error", "cancelled",       "internal"};
 constexpr std::string_view kIkReason[] = {"ok",           "not_finite",     "out_of_stroke",    "speed_limit",
                                           "no_equilibrium", "unstable",     "actuator_pulls",   "force_limit",
                                           "cable_slack",  "near_singularity", "no_description", "internal"};
@@ -219,6 +223,7 @@ static_assert(std::size(kBackend) == tt::BACKEND_HARDWARE + 1U);
 static_assert(std::size(kActuatorModel) == tt::ACTUATOR_MODEL_HYDRAULIC + 1U);
 static_assert(std::size(kGoalKind) == tt::GOAL_KIND_CANCEL + 1U);
 static_assert(std::size(kGoalState) == tt::GOAL_STATE_CANCELLED + 1U);
+static_assert(std::size(kGoalReason) == tt::GOAL_REASON_INTERNAL + 1U);
 static_assert(std::size(kIkReason) == tt::IK_REASON_INTERNAL + 1U);
 static_assert(std::size(kRigMode) == tt::RIG_MODE_ESTOP + 1U);
 static_assert(std::size(kPoseEstimateKind) == tt::POSE_ESTIMATE_DYNAMIC + 1U);
@@ -231,6 +236,7 @@ std::span<const std::string_view> enum_names(tt::Backend) noexcept { return kBac
 std::span<const std::string_view> enum_names(tt::ActuatorModel) noexcept { return kActuatorModel; }
 std::span<const std::string_view> enum_names(tt::GoalKind) noexcept { return kGoalKind; }
 std::span<const std::string_view> enum_names(tt::GoalState) noexcept { return kGoalState; }
+std::span<const std::string_view> enum_names(tt::GoalReason) noexcept { return kGoalReason; }
 std::span<const std::string_view> enum_names(tt::IkReason) noexcept { return kIkReason; }
 std::span<const std::string_view> enum_names(tt::RigMode) noexcept { return kRigMode; }
 std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept { return kPoseEstimateKind; }
@@ -251,6 +257,7 @@ template tt::Backend from_name<tt::Backend>(std::string_view);
 template tt::ActuatorModel from_name<tt::ActuatorModel>(std::string_view);
 template tt::GoalKind from_name<tt::GoalKind>(std::string_view);
 template tt::GoalState from_name<tt::GoalState>(std::string_view);
+template tt::GoalReason from_name<tt::GoalReason>(std::string_view);
 template tt::IkReason from_name<tt::IkReason>(std::string_view);
 template tt::RigMode from_name<tt::RigMode>(std::string_view);
 template tt::PoseEstimate from_name<tt::PoseEstimate>(std::string_view);

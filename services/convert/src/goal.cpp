@@ -45,6 +45,28 @@ planning::GoalRequest goal_request_from(const tt::Goal& goal) {
   return request;
 }
 
+tt::GoalReason goal_reason_from(planning::GoalReason reason) {
+  using R = planning::GoalReason;
+  switch (reason) {
+    case R::none: return tt::GOAL_REASON_NONE;
+    case R::no_rig: return tt::GOAL_REASON_NO_RIG;
+    case R::rig_disabled: return tt::GOAL_REASON_RIG_DISABLED;
+    case R::no_ik: return tt::GOAL_REASON_NO_IK;
+    case R::rig_not_ready: return tt::GOAL_REASON_RIG_NOT_READY;
+    case R::busy: return tt::GOAL_REASON_BUSY;
+    case R::invalid_goal: return tt::GOAL_REASON_INVALID_GOAL;
+    case R::out_of_workspace: return tt::GOAL_REASON_OUT_OF_WORKSPACE;
+    case R::rig_fault: return tt::GOAL_REASON_RIG_FAULT;
+    case R::rig_silent: return tt::GOAL_REASON_RIG_SILENT;
+    case R::loop_stalled: return tt::GOAL_REASON_LOOP_STALLED;
+    case R::ik_lost: return tt::GOAL_REASON_IK_LOST;
+    case R::tracking_error: return tt::GOAL_REASON_TRACKING_ERROR;
+    case R::cancelled: return tt::GOAL_REASON_CANCELLED;
+    case R::internal: return tt::GOAL_REASON_INTERNAL;
+  }
+  return tt::GOAL_REASON_INTERNAL;
+}
+
 tt::GoalStatus goal_status_from(const planning::GoalUpdate& update) {
   tt::GoalStatus status;
   status.goal_id(update.id);
@@ -56,6 +78,7 @@ tt::GoalStatus goal_status_from(const planning::GoalUpdate& update) {
     case planning::GoalState::aborted: status.state(tt::GOAL_STATE_ABORTED); break;
     case planning::GoalState::cancelled: status.state(tt::GOAL_STATE_CANCELLED); break;
   }
+  status.reason_code(goal_reason_from(update.reason_code));
   status.reason(update.reason);
   status.progress(update.progress);
   status.duration(update.duration);

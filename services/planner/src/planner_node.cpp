@@ -9,7 +9,6 @@
 #include "tt/convert/goal.hpp"
 #include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
-#include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
 
 namespace tt::planner {
@@ -27,12 +26,13 @@ const char* mode_name(tt::RigMode mode) {
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
-// Clients (tt-mission, ttctl goal --wait-ready) retry a goal refused with this prefix: the loop is coming up.
-const std::string kIkNotReady{tt::msgs::kRefusedNoIk};
+// The wording of a refusal for a loop still coming up (clients decide on GoalReason, not on this text).
+constexpr const char* kNoIk = "no IK service ready: ";
+constexpr const char* kNoRig = "no rig ";
 
 }  // namespace
 
-std::optional<std::string> why_ik_not_ready(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
+std::optional<IkNotReady> why_ik_not_ready(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
                                             const std::string& ik_process_name, std::int64_t steady_now_ns,
                                             double timeout_s) {
   const IkPeer* newest_alive = nullptr;  // the instance that decides
@@ -48,28 +48,28 @@ std::optional<std::string> why_ik_not_ready(const std::map<eprosima::fastdds::dd
     if (newest_alive->mode == tt::PROCESS_MODE_RUNNING && silent <= timeout_s) return std::nullopt;
     latest = newest_alive;
   }
-  const std::string who = kIkNotReady + ik_process_name;
+  using R = IkReadiness;
+  const std::string& who = ik_process_name;
   if (latest == nullptr)
-    return kIkNotReady + "no tt/health received yet from " + ik_process_name +
-           " (is it running on this domain?)";
+    return IkNotReady{R::never_heard, "no tt/health received yet from " + who + " (is it running on this domain?)"};
   const IkPeer& p = *latest;
   const std::string detail = p.last_error.empty() ? "" : " (" + p.last_error + ")";
-  if (p.stopped) return who + " stopped";
-  if (p.liveliness_lost) return who + " is gone (its liveliness on tt/health was lost)";
+  if (p.stopped) return IkNotReady{R::stopped, who + " stopped"};
+  if (p.liveliness_lost) return IkNotReady{R::gone, who + " is gone (its liveliness on tt/health was lost)"};
   const double silent = static_cast<double>(steady_now_ns - p.last_seen_steady_ns) * 1e-9;
   if (silent > timeout_s) {
     char text[96];
     std::snprintf(text, sizeof text, " has been silent on tt/health for %.1f s", silent);
-    return who + text;
+    return IkNotReady{R::silent, who + text};
   }
   switch (p.mode) {
-    case tt::PROCESS_MODE_STARTING: return who + " is starting" + detail;
-    case tt::PROCESS_MODE_DEGRADED: return who + " is degraded" + detail;
-    case tt::PROCESS_MODE_STOPPING: return who + " is stopping";
-    case tt::PROCESS_MODE_FAILED: return who + " has failed" + detail;
+    case tt::PROCESS_MODE_STARTING: return IkNotReady{R::starting, who + " is starting" + detail};
+    case tt::PROCESS_MODE_DEGRADED: return IkNotReady{R::degraded, who + " is degraded" + detail};
+    case tt::PROCESS_MODE_STOPPING: return IkNotReady{R::stopping, who + " is stopping"};
+    case tt::PROCESS_MODE_FAILED: return IkNotReady{R::failed, who + " has failed" + detail};
     case tt::PROCESS_MODE_RUNNING: break;
   }
-  return who + " is not running";
+  return IkNotReady{R::not_running, who + " is not running"};
 }
 
 PlannerNode::PlannerNode(dds::Node& node, PlannerOptions options)
@@ -119,25 +119,30 @@ void PlannerNode::on_descriptions() {
   });
 }
 
-std::optional<std::string> PlannerNode::why_not_ready() const {
-  const std::string no_rig{tt::msgs::kRefusedNoRig};
-  if (!mechanism_) return no_rig + "description received yet (is the rig running?)";
-  if (!last_state_) return no_rig + "state received yet (is the rig running?)";
+std::optional<NotReady> PlannerNode::why_not_ready() const {
+  using R = planning::GoalReason;
+  const std::string no_rig{kNoRig};
+  if (!mechanism_) return NotReady{R::no_rig, no_rig + "description received yet (is the rig running?)"};
+  if (!last_state_) return NotReady{R::no_rig, no_rig + "state received yet (is the rig running?)"};
   const double silent = static_cast<double>(dds::steady_now_ns() - last_state_steady_ns_) * 1e-9;
-  if (silent > options_.rig_timeout) return "the rig has been silent for " + std::to_string(silent) + " s";
+  if (silent > options_.rig_timeout)
+    return NotReady{R::rig_not_ready, "the rig has been silent for " + std::to_string(silent) + " s"};
   if (last_state_->mode() == tt::RIG_MODE_DISABLED)
-    return std::string(tt::msgs::kRefusedRigDisabled) + "; enable it first (ttctl rig enable)";
+    return NotReady{R::rig_disabled, "the rig is disabled; enable it first (ttctl rig enable)"};
   if (last_state_->mode() != tt::RIG_MODE_ENABLED)
-    return std::string("the rig is ") + mode_name(last_state_->mode()) +
-           (last_state_->fault_text().empty() ? "" : " (" + last_state_->fault_text() + ")") +
-           "; enable it first (ttctl rig enable, after ttctl rig reset for a fault)";
-  if (!last_state_->pose_valid()) return "the rig has no valid pose estimate";
-  if (options_.require_ik)
-    return why_ik_not_ready(ik_peers_, options_.ik_process_name, dds::steady_now_ns(), options_.ik_health_timeout);
+    return NotReady{R::rig_not_ready,
+                    std::string("the rig is ") + mode_name(last_state_->mode()) +
+                        (last_state_->fault_text().empty() ? "" : " (" + last_state_->fault_text() + ")") +
+                        "; enable it first (ttctl rig enable, after ttctl rig reset for a fault)"};
+  if (!last_state_->pose_valid()) return NotReady{R::rig_not_ready, "the rig has no valid pose estimate"};
+  if (options_.require_ik) {
+    if (auto ik = why_ik_not_ready(ik_peers_, options_.ik_process_name, dds::steady_now_ns(), options_.ik_health_timeout))
+      return NotReady{R::no_ik, kNoIk + ik->text};
+  }
   return std::nullopt;
 }
 
-std::optional<std::string> why_ik_lost(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
+std::optional<IkNotReady> why_ik_lost(const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers,
                                        const std::string& ik_process_name, std::int64_t steady_now_ns,
                                        double timeout_s) {
   std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer> gone;
@@ -183,23 +188,23 @@ void PlannerNode::check_ik() {
     return (entry.second.stopped || entry.second.liveliness_lost) &&
            steady - entry.second.last_seen_steady_ns > seconds_to_ns(60.0);
   });
-  std::optional<std::string> why =
+  std::optional<IkNotReady> why =
       why_ik_not_ready(ik_peers_, options_.ik_process_name, steady, options_.ik_health_timeout);
-  // Logged when it changes; the seconds of "silent for" change every call, so that wording counts as one.
-  const auto kind = [](const std::optional<std::string>& w) {
-    return w ? w->substr(0, w->find(" has been silent")) : std::string();
-  };
-  if (why.has_value() != ik_not_ready_.has_value() || kind(why) != kind(ik_not_ready_)) {
-    if (why) node_.log().warn("{}", *why);
+  // Logged when the state changes (the seconds of "silent for" change every call, the state does not).
+  const bool changed = why.has_value() != ik_not_ready_.has_value() ||
+                       (why && (why->state != ik_not_ready_->state ||
+                                (why->state != IkReadiness::silent && why->text != ik_not_ready_->text)));
+  if (changed) {
+    if (why) node_.log().warn("{}{}", kNoIk, why->text);
     else node_.log().info("IK service ready: {} is running", options_.ik_process_name);
   }
   ik_not_ready_ = std::move(why);
   if (!runner_.busy()) return;
   // A running goal tolerates a late Health (a loaded machine) longer than a new goal does, and a restart.
-  if (const std::optional<std::string> lost =
+  if (const std::optional<IkNotReady> lost =
           why_ik_lost(ik_peers_, options_.ik_process_name, steady, 3.0 * options_.ik_health_timeout)) {
     // Without IK nothing reaches the rig; stopping the setpoints now is what the rig's command timeout would force.
-    if (const auto u = runner_.abort("lost the IK service: " + lost->substr(kIkNotReady.size())))
+    if (const auto u = runner_.abort(planning::GoalReason::ik_lost, "lost the IK service: " + lost->text))
       publish(*u);
     awaiting_rig_ = false;
   }
@@ -217,10 +222,10 @@ void PlannerNode::on_goals() {
       return;
     }
     const planning::GoalRequest request = convert::goal_request_from(goal);
-    const std::optional<std::string> not_ready = why_not_ready();
+    const std::optional<NotReady> not_ready = why_not_ready();
     planning::GoalUpdate update;
     if (not_ready && !runner_.busy()) {
-      update = runner_.reject(request, *not_ready);
+      update = runner_.reject(request, not_ready->code, not_ready->text);
     } else {
       Vec3 r_now = convert::to_eigen(last_state_ ? last_state_->position_estimate_base()
                                                   : std::array<double, 3>{NAN, NAN, NAN});
@@ -253,7 +258,7 @@ void PlannerNode::on_states() {
     if (s.mode() != tt::RIG_MODE_ENABLED) runner_.forget_rest();
     if (!runner_.busy()) return;
     if (s.mode() != tt::RIG_MODE_ENABLED) {
-      const auto u = runner_.abort(std::string("the rig is ") + mode_name(s.mode()) +
+      const auto u = runner_.abort(planning::GoalReason::rig_fault, std::string("the rig is ") + mode_name(s.mode()) +
                                    (s.fault_text().empty() ? "" : ": " + s.fault_text()));
       if (u) publish(*u);
       awaiting_rig_ = false;
@@ -306,7 +311,7 @@ void PlannerNode::on_watchdog() {
       char reason[160];
       std::snprintf(reason, sizeof reason, "the loop stalled: no rig state for the setpoint at stamp %lld within %.1f s (is tt-ik running?)",
                     static_cast<long long>(outstanding_->header().stamp_ns()), options_.stall_timeout);
-      if (const auto u = runner_.abort(reason)) publish(*u);
+      if (const auto u = runner_.abort(planning::GoalReason::loop_stalled, reason)) publish(*u);
       awaiting_rig_ = false;
       return;
     }
@@ -320,7 +325,7 @@ void PlannerNode::on_watchdog() {
     char reason[128];
     std::snprintf(reason, sizeof reason, "the rig has been silent for %.3f s (deadline %.3f s)", silent,
                   options_.rig_timeout);
-    if (const auto u = runner_.abort(reason)) publish(*u);
+    if (const auto u = runner_.abort(planning::GoalReason::rig_silent, reason)) publish(*u);
     awaiting_rig_ = false;
     return;
   }

@@ -47,10 +47,24 @@ struct IkPeer {
   std::int64_t last_seen_steady_ns{0};
 };
 
+/// How the IK service stands, when it is not ready.
+enum class IkReadiness { never_heard, stopped, gone, silent, starting, degraded, stopping, failed, not_running };
+
+struct IkNotReady {
+  IkReadiness state{IkReadiness::never_heard};
+  std::string text;  ///< for people: "tt-ik is starting (waiting for the rig description)"
+};
+
+/// Why the loop refuses a goal for now.
+struct NotReady {
+  planning::GoalReason code{planning::GoalReason::rig_not_ready};
+  std::string text;
+};
+
 /// Why the IK service in `peers` is not ready, or nullopt when it is. There is one IK service in a loop (the only
 /// writer of tt/ik/command): of the instances not known to be gone, the newest (first seen last: a restart)
 /// decides, and it is ready when RUNNING and heard from within `timeout_s` before `steady_now_ns`.
-[[nodiscard]] std::optional<std::string> why_ik_not_ready(
+[[nodiscard]] std::optional<IkNotReady> why_ik_not_ready(
     const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers, const std::string& ik_process_name,
     std::int64_t steady_now_ns, double timeout_s);
 
@@ -58,7 +72,7 @@ struct IkPeer {
 /// or nullopt while one is. A live instance's mode is not judged here: one restarted mid-goal is STARTING for
 /// the moment it takes to get the rig description (sim time waits for it), and one that refuses a new
 /// description rejects each setpoint, which the rig answers with its command timeout.
-[[nodiscard]] std::optional<std::string> why_ik_lost(
+[[nodiscard]] std::optional<IkNotReady> why_ik_lost(
     const std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer>& peers, const std::string& ik_process_name,
     std::int64_t steady_now_ns, double timeout_s);
 
@@ -76,7 +90,7 @@ class PlannerNode {
   void on_watchdog();    ///< both time bases: rig silence, progress
   void publish(const planning::GoalUpdate& update);
   void publish_setpoint(std::int64_t stamp_ns);
-  [[nodiscard]] std::optional<std::string> why_not_ready() const;
+  [[nodiscard]] std::optional<NotReady> why_not_ready() const;
   /// Re-evaluates the IK service's readiness, logs a change, and aborts a running goal when it is lost.
   void check_ik();
   [[nodiscard]] std::int64_t now_ns() const;
@@ -93,7 +107,7 @@ class PlannerNode {
 
   std::optional<Mechanism> mechanism_;
   std::map<eprosima::fastdds::dds::InstanceHandle_t, IkPeer> ik_peers_;  ///< by Health writer
-  std::optional<std::string> ik_not_ready_{"not yet checked"};          ///< last verdict, to log its changes
+  std::optional<IkNotReady> ik_not_ready_{IkNotReady{IkReadiness::never_heard, "not yet checked"}};  ///< to log changes
   std::optional<tt::RigState> last_state_;
   std::int64_t last_state_steady_ns_{0};
   std::int64_t last_setpoint_stamp_ns_{0};   ///< sim time: the next setpoint waits for a state at this stamp

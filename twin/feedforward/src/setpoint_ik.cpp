@@ -8,18 +8,11 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/SVD>
-
-#include "tt/core/statics_jacobian.hpp"
+#include "tt/core/limits.hpp"
 #include "tt/core/workspace.hpp"
 
 namespace tt::feedforward {
 namespace {
-
-struct Violation {
-  IkReason reason;
-  std::string text;
-};
 
 // The order in which a rejection names its reason when several limits are broken.
 int priority(IkReason r) {
@@ -62,15 +55,21 @@ bool finite(const CentroidSample& c) {
   return c.position.allFinite() && c.velocity.allFinite() && c.acceleration.allFinite();
 }
 
-// check_workspace's violation names ("stroke_max[1]", "unstable", ...) as IkReasons.
-IkReason reason_of_workspace_violation(const std::string& name) {
-  if (name == "no_equilibrium") return IkReason::no_equilibrium;
-  if (name == "below_base" || name.rfind("stroke_", 0) == 0) return IkReason::out_of_stroke;
-  if (name.rfind("force_min", 0) == 0) return IkReason::actuator_pulls;
-  if (name.rfind("force_max", 0) == 0) return IkReason::force_limit;
-  if (name.rfind("cable_slack", 0) == 0) return IkReason::cable_slack;
-  if (name == "unstable") return IkReason::unstable;
-  if (name == "singular") return IkReason::near_singularity;
+IkReason reason_of(Limit limit) {
+  switch (limit) {
+    case Limit::no_equilibrium: return IkReason::no_equilibrium;
+    case Limit::below_base:
+    case Limit::stroke_min:
+    case Limit::stroke_max: return IkReason::out_of_stroke;
+    case Limit::speed_max:
+    case Limit::acceleration_max: return IkReason::speed_limit;
+    case Limit::force_min: return IkReason::actuator_pulls;
+    case Limit::force_max: return IkReason::force_limit;
+    case Limit::cable_slack: return IkReason::cable_slack;
+    case Limit::unstable: return IkReason::unstable;
+    case Limit::singular: return IkReason::near_singularity;
+    case Limit::not_finite: return IkReason::not_finite;
+  }
   return IkReason::internal;
 }
 
@@ -85,50 +84,14 @@ IkReason reason_of_status(Status s) {
   return IkReason::internal;
 }
 
-double condition_number(const Mechanism& mech, const Pose& pose) {
-  const Vec3 sv = Eigen::JacobiSVD<Mat3>(actuator_jacobian(mech, pose)).singularValues();
-  return sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
-}
-
 // The limits of the command itself (lengths, rates, accelerations, forces), wherever its pose came from.
-void check_command(const Mechanism& mech, const Evaluation& e, std::vector<Violation>& out) {
-  const ActuatorLimits& lim = mech.actuator;
-  for (int i = 0; i < 3; ++i) {
-    const auto stroke = [&](const char* what, double l) {
-      if (l < lim.length_min)
-        out.push_back({IkReason::out_of_stroke, format("%s[%d] = %.5f m < length_min %.5f m", what, i, l, lim.length_min)});
-      if (l > lim.length_max)
-        out.push_back({IkReason::out_of_stroke, format("%s[%d] = %.5f m > length_max %.5f m", what, i, l, lim.length_max)});
-    };
-    stroke("length", e.length[i]);
-    stroke("length_commanded", e.length_commanded[i]);
-  }
-  for (int i = 0; i < 3; ++i) {
-    const auto speed = [&](const char* what, double v) {
-      if (std::abs(v) > lim.speed_max)
-        out.push_back({IkReason::speed_limit, format("|%s[%d]| = %.4f m/s > speed_max %.4f m/s", what, i, std::abs(v), lim.speed_max)});
-    };
-    speed("length_rate", e.length_rate[i]);
-    speed("length_rate_commanded", e.length_commanded_rate[i]);
-    if (std::abs(e.length_acceleration[i]) > lim.acceleration_max)
-      out.push_back({IkReason::speed_limit, format("|length_acceleration[%d]| = %.3f m/s^2 > acceleration_max %.3f m/s^2", i,
-                                                   std::abs(e.length_acceleration[i]), lim.acceleration_max)});
-  }
-  for (int i = 0; i < 3; ++i) {
-    const double f = e.force[i];
-    if (!(f > 0.0) || f < lim.force_min)
-      out.push_back({IkReason::actuator_pulls, format("force[%d] = %.3f N < force_min %.3f N (must push)", i, f, lim.force_min)});
-    if (f > lim.force_max)
-      out.push_back({IkReason::force_limit, format("force[%d] = %.3f N > force_max %.3f N", i, f, lim.force_max)});
-  }
-}
-
-void check_tensions(const Mechanism& mech, const Vec3& tension, std::vector<Violation>& out) {
-  for (int i = 0; i < 3; ++i) {
-    if (!(tension[i] > mech.cable_tension_min) || !(tension[i] > 0.0))
-      out.push_back({IkReason::cable_slack, format("cable tension[%d] = %.3f N <= cable_tension_min %.3f N", i,
-                                                   tension[i], mech.cable_tension_min)});
-  }
+void check_command(const Mechanism& mech, const Evaluation& e, LimitViolations& out) {
+  check_stroke(mech, Quantity::length, e.length, out);
+  check_stroke(mech, Quantity::length_commanded, e.length_commanded, out);
+  check_speed(mech, Quantity::length_rate, e.length_rate, out);
+  check_speed(mech, Quantity::length_rate_commanded, e.length_commanded_rate, out);
+  check_acceleration(mech, e.length_acceleration, out);
+  check_forces(mech, e.force, out);
 }
 
 }  // namespace
@@ -221,121 +184,35 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   }
 
   const FeedForwardModel& model = model_with_payload(setpoint.payload_mass);
-  const Mechanism& mech = model.mechanism;
-  const Wrench load = static_load(model);
-  std::vector<Violation> violations;
+  // Where the rig would rest must exist whatever the mode (the rig holds the last command).
+  const WorkspaceVerdict rest = check_workspace(model.mechanism, setpoint.centroid.position, static_load(model));
+  if (!rest.violations.empty() && rest.violations.front().limit == Limit::no_equilibrium)
+    return reject(IkReason::no_equilibrium, "no static equilibrium under the load at the setpoint's centroid");
 
-  // Where the rig would rest: it must exist and be stable whatever the mode (the rig holds the last command).
-  const WorkspaceVerdict statics = check_workspace(mech, setpoint.centroid.position, load);
-  for (const std::string& name : statics.violations) {
-    const IkReason reason = reason_of_workspace_violation(name);
-    if (reason == IkReason::no_equilibrium)
-      return reject(reason, "no static equilibrium under the load at the setpoint's centroid");
-    // Stroke and forces are checked on the command below (with the values in the text); dynamic mode checks
-    // tensions and conditioning at the dynamic pose too.
-    const bool on_command = reason == IkReason::out_of_stroke || reason == IkReason::actuator_pulls ||
-                            reason == IkReason::force_limit;
-    const bool static_only = name == "below_base" || reason == IkReason::unstable;
-    if ((options_.mode == IkMode::quasi_static && !on_command) || static_only) {
-      std::string text = name;
-      if (reason == IkReason::near_singularity) text += format(" (condition number %.4g)", statics.condition_number);
-      if (name == "below_base") text = "centroid at or below the base plane";
-      if (reason == IkReason::unstable) text = "static equilibrium at the centroid is unstable";
-      violations.push_back({reason, text});
-    }
-  }
-
-  PathPoint point;
-  point.centroid = setpoint.centroid;
-  Evaluation e;
-  std::optional<Track> next;
+  out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
+  Step step;
   if (options_.mode == IkMode::quasi_static) {
-    out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
-    next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
-                 .payload_mass = setpoint.payload_mass, .last_point = point, .state = {},
-                 .last_command = {}, .last_evaluation = {}};
-    e = quasi_static(model, point);
+    step = step_quasi_static(model, setpoint);
   } else {
-    std::string why;
-    out.first_of_goal = !track_ || track_->goal_id != setpoint.goal_id;
-    if (!track_) {
-      why = after_rejection_ ? "after a rejected setpoint" : "first setpoint";
-    } else if (out.first_of_goal && !options_.continue_across_goals) {
-      why = "new goal";
-    } else if (setpoint.stamp_ns <= track_->last_ns) {
-      why = "stamp did not advance";
-    } else if (static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9 > options_.max_gap) {
-      why = format("gap of %.4f s", static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9);
-    } else if (track_->payload_mass != setpoint.payload_mass) {
-      why = "payload changed";
-    } else if (out.first_of_goal) {
-      why = discontinuity(track_->last_point.centroid, setpoint.centroid,
-                          static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9);
-    }
-    if (!why.empty()) {
-      out.restarted = true;
-      out.reason_text = "feed-forward started at rest (" + why + ")";
-      point.time = 0.0;
-      OrientationState state;
-      try {
-        state = equilibrium_state(model, point);
-      } catch (const std::runtime_error& ex) {
-        return reject(IkReason::no_equilibrium, ex.what());
-      }
-      e = evaluate(model, state, point);
-      next = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
-                   .payload_mass = setpoint.payload_mass, .last_point = point, .state = state,
-                   .last_command = {}, .last_evaluation = {}};
-    } else {
-      if (out.first_of_goal) {
-        // The stream goes on without a gap, so does the platform's motion: keep its orientation state (a start
-        // at rest would leave the rig's remaining orientation oscillation uncompensated) and re-base the time.
-        track_->goal_id = std::string(setpoint.goal_id);
-        track_->last_point.time = 0.0;
-        track_->state.time = 0.0;
-        track_->t0_ns = track_->last_ns;
-        out.reason_text = "feed-forward continues from the previous goal's last setpoint";
-      }
-      point.time = static_cast<double>(setpoint.stamp_ns - track_->t0_ns) * 1e-9;
-      const StepResult r = step(model, track_->state, track_->last_point, point, options_.max_step);
-      e = r.evaluation;
-      next = *track_;
-      next->last_ns = setpoint.stamp_ns;
-      next->last_point = point;
-      next->state = r.state;
+    try {
+      step = step_dynamic(model, setpoint, out.first_of_goal);
+    } catch (const std::runtime_error& ex) {
+      return reject(IkReason::no_equilibrium, ex.what());
     }
   }
-  out.evaluation = e;
-  if (e.status != Status::ok) {
-    return reject(reason_of_status(e.status), std::string("feed-forward failed: ") + to_string(e.status));
-  }
+  out.restarted = step.restarted;
+  out.reason_text = step.note;
+  out.evaluation = step.evaluation;
+  const Evaluation& e = step.evaluation;
+  if (e.status != Status::ok) return reject(reason_of_status(e.status), std::string("feed-forward failed: ") + to_string(e.status));
 
-  check_command(mech, e, violations);
-  if (options_.mode == IkMode::dynamic) {
-    // The pose the command is for; the platform's inertia enters the cable balance as a d'Alembert load.
-    const OrientationState& s = next->state;
-    const Pose pose{.r_world = setpoint.centroid.position, .A_world_platform = s.q_world_platform.normalized().toRotationMatrix()};
-    const Mat3& inertia = mech.platform.inertia_body;
-    const Vec3& w = s.omega_platform;
-    Wrench dalembert = load;
-    dalembert.force -= (mech.platform.mass + model.payload_mass) * setpoint.centroid.acceleration;
-    dalembert.moment -= pose.A_world_platform * (inertia * e.omega_dot_platform + w.cross(inertia * w));
-    check_tensions(mech, cable_tensions(mech, pose, e.force, dalembert), violations);
-    const double cond = condition_number(mech, pose);
-    if (!(cond <= mech.condition_number_max))
-      violations.push_back({IkReason::near_singularity, format("condition number of dl/dr %.4g > %.4g", cond,
-                                                               mech.condition_number_max)});
-  }
-  if (!(e.force.allFinite() && e.length_commanded.allFinite() && e.length_commanded_rate.allFinite()))
-    violations.push_back({IkReason::not_finite, "non-finite command"});
-
-  if (!violations.empty()) {
-    std::stable_sort(violations.begin(), violations.end(),
+  std::vector<Violation> broken = violations(model, setpoint, rest, step);
+  if (!broken.empty()) {
+    std::stable_sort(broken.begin(), broken.end(),
                      [](const Violation& a, const Violation& b) { return priority(a.reason) < priority(b.reason); });
-    std::string text = violations.front().text;
-    for (std::size_t i = 1; i < violations.size(); ++i) text += "; " + violations[i].text;
-    out.reason_text.clear();
-    return reject(violations.front().reason, text);
+    std::string text = broken.front().text;
+    for (std::size_t i = 1; i < broken.size(); ++i) text += "; " + broken[i].text;
+    return reject(broken.front().reason, text);
   }
 
   if (e.saturated) {
@@ -346,9 +223,102 @@ SetpointAnswer SetpointIk::answer(const SetpointInput& setpoint) {
   out.command = IkCommand{.length_commanded = e.length_commanded,
                           .length_rate_commanded = e.length_commanded_rate,
                           .force_feedforward = e.force};
-  next->last_command = *out.command;
-  next->last_evaluation = e;
-  track_ = std::move(next);
+  step.track.last_command = *out.command;
+  step.track.last_evaluation = e;
+  track_ = std::move(step.track);
+  return out;
+}
+
+std::string SetpointIk::restart_reason(const SetpointInput& setpoint, bool first_of_goal) const {
+  if (!track_) return after_rejection_ ? "after a rejected setpoint" : "first setpoint";
+  if (first_of_goal && !options_.continue_across_goals) return "new goal";
+  if (setpoint.stamp_ns <= track_->last_ns) return "stamp did not advance";
+  const double gap = static_cast<double>(setpoint.stamp_ns - track_->last_ns) * 1e-9;
+  if (gap > options_.max_gap) return format("gap of %.4f s", gap);
+  if (track_->payload_mass != setpoint.payload_mass) return "payload changed";
+  if (first_of_goal) return discontinuity(track_->last_point.centroid, setpoint.centroid, gap);
+  return {};
+}
+
+SetpointIk::Step SetpointIk::step_quasi_static(const FeedForwardModel& model, const SetpointInput& setpoint) const {
+  PathPoint point;
+  point.centroid = setpoint.centroid;
+  Step out;
+  out.evaluation = quasi_static(model, point);
+  out.track = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns, .last_ns = setpoint.stamp_ns,
+                    .payload_mass = setpoint.payload_mass, .last_point = point, .state = {},
+                    .last_command = {}, .last_evaluation = {}};
+  return out;
+}
+
+SetpointIk::Step SetpointIk::step_dynamic(const FeedForwardModel& model, const SetpointInput& setpoint,
+                                          bool first_of_goal) {
+  PathPoint point;
+  point.centroid = setpoint.centroid;
+  Step out;
+  if (const std::string why = restart_reason(setpoint, first_of_goal); !why.empty()) {
+    out.restarted = true;
+    out.note = "feed-forward started at rest (" + why + ")";
+    point.time = 0.0;
+    const OrientationState state = equilibrium_state(model, point);
+    out.evaluation = evaluate(model, state, point);
+    out.track = Track{.goal_id = std::string(setpoint.goal_id), .t0_ns = setpoint.stamp_ns,
+                      .last_ns = setpoint.stamp_ns, .payload_mass = setpoint.payload_mass, .last_point = point,
+                      .state = state, .last_command = {}, .last_evaluation = {}};
+    return out;
+  }
+  if (first_of_goal) {
+    // The stream goes on without a gap, so does the platform's motion: keep its orientation state (a start at
+    // rest would leave the rig's remaining orientation oscillation uncompensated) and re-base the time.
+    track_->goal_id = std::string(setpoint.goal_id);
+    track_->last_point.time = 0.0;
+    track_->state.time = 0.0;
+    track_->t0_ns = track_->last_ns;
+    out.note = "feed-forward continues from the previous goal's last setpoint";
+  }
+  point.time = static_cast<double>(setpoint.stamp_ns - track_->t0_ns) * 1e-9;
+  const StepResult r = step(model, track_->state, track_->last_point, point, options_.max_step);
+  out.evaluation = r.evaluation;
+  out.track = *track_;
+  out.track.last_ns = setpoint.stamp_ns;
+  out.track.last_point = point;
+  out.track.state = r.state;
+  return out;
+}
+
+std::vector<SetpointIk::Violation> SetpointIk::violations(const FeedForwardModel& model,
+                                                          const SetpointInput& setpoint,
+                                                          const WorkspaceVerdict& rest, const Step& step) const {
+  const Mechanism& mech = model.mechanism;
+  const Evaluation& e = step.evaluation;
+  LimitViolations broken;
+  // Where the rig would rest if the stream stopped. Stroke and forces are checked on the command below (with
+  // its values); dynamic mode checks tensions and conditioning at the dynamic pose instead.
+  for (const LimitViolation& v : rest.violations) {
+    const bool on_command = v.limit == Limit::stroke_min || v.limit == Limit::stroke_max ||
+                            v.limit == Limit::force_min || v.limit == Limit::force_max;
+    const bool static_only = v.limit == Limit::below_base || v.limit == Limit::unstable;
+    if ((options_.mode == IkMode::quasi_static && !on_command) || static_only) broken.push_back(v);
+  }
+  check_command(mech, e, broken);
+  if (options_.mode == IkMode::dynamic) {
+    // The pose the command is for; the platform's inertia enters the cable balance as a d'Alembert load.
+    const OrientationState& s = step.track.state;
+    const Pose pose{.r_world = setpoint.centroid.position,
+                    .A_world_platform = s.q_world_platform.normalized().toRotationMatrix()};
+    const Mat3& inertia = mech.platform.inertia_body;
+    const Vec3& w = s.omega_platform;
+    Wrench dalembert = static_load(model);
+    dalembert.force -= (mech.platform.mass + model.payload_mass) * setpoint.centroid.acceleration;
+    dalembert.moment -= pose.A_world_platform * (inertia * e.omega_dot_platform + w.cross(inertia * w));
+    check_tensions(mech, cable_tensions(mech, pose, e.force, dalembert), broken);
+    check_conditioning(mech, condition_number(mech, pose), broken);
+  }
+  if (!(e.force.allFinite() && e.length_commanded.allFinite() && e.length_commanded_rate.allFinite()))
+    broken.push_back({.limit = Limit::not_finite, .quantity = Quantity::length_commanded});
+  std::vector<Violation> out;
+  out.reserve(broken.size());
+  for (const LimitViolation& v : broken) out.push_back({reason_of(v.limit), describe(v)});
   return out;
 }
 

@@ -27,6 +27,27 @@ const char* to_string(GoalState state) {
   return "unknown";
 }
 
+const char* to_string(GoalReason reason) {
+  switch (reason) {
+    case GoalReason::none: return "none";
+    case GoalReason::no_rig: return "no_rig";
+    case GoalReason::rig_disabled: return "rig_disabled";
+    case GoalReason::no_ik: return "no_ik";
+    case GoalReason::rig_not_ready: return "rig_not_ready";
+    case GoalReason::busy: return "busy";
+    case GoalReason::invalid_goal: return "invalid_goal";
+    case GoalReason::out_of_workspace: return "out_of_workspace";
+    case GoalReason::rig_fault: return "rig_fault";
+    case GoalReason::rig_silent: return "rig_silent";
+    case GoalReason::loop_stalled: return "loop_stalled";
+    case GoalReason::ik_lost: return "ik_lost";
+    case GoalReason::tracking_error: return "tracking_error";
+    case GoalReason::cancelled: return "cancelled";
+    case GoalReason::internal: return "internal";
+  }
+  return "unknown";
+}
+
 Path plan_goal(const GoalRequest& goal, const Vec3& r_start, const MotionLimits& limits) {
   switch (goal.kind) {
     case GoalKind::periodic: return plan_periodic(r_start, goal.periodic, limits);
@@ -48,6 +69,7 @@ GoalUpdate GoalRunner::update(GoalState state, std::string reason) const {
   GoalUpdate u;
   u.state = state;
   u.reason = std::move(reason);
+  if (state == GoalState::cancelled) u.reason_code = GoalReason::cancelled;
   if (running_) {
     u.id = running_->goal.id;
     u.duration = running_->forever ? 0.0 : running_->path.duration();
@@ -56,31 +78,34 @@ GoalUpdate GoalRunner::update(GoalState state, std::string reason) const {
   return u;
 }
 
-GoalUpdate GoalRunner::reject(const GoalRequest& goal, const std::string& reason) const {
+GoalUpdate GoalRunner::reject(const GoalRequest& goal, GoalReason code, const std::string& reason) const {
   GoalUpdate u;
   u.id = goal.id;
   u.state = GoalState::rejected;
+  u.reason_code = code;
   u.reason = reason;
   return u;
 }
 
 GoalUpdate GoalRunner::submit(const Mechanism& mechanism, const GoalRequest& goal, const Vec3& r_now,
                               std::int64_t now_ns) {
-  if (running_) return reject(goal, "busy: goal '" + running_->goal.id + "' is executing; cancel it first");
-  if (goal.id.empty()) return reject(goal, "goal id is empty");
-  if (!r_now.allFinite()) return reject(goal, "the rig's centroid estimate is not finite");
-  if (goal.payload_mass < 0 || !std::isfinite(goal.payload_mass)) return reject(goal, "payload mass must be >= 0");
+  if (running_)
+    return reject(goal, GoalReason::busy, "busy: goal '" + running_->goal.id + "' is executing; cancel it first");
+  const auto invalid = [&](const char* why) { return reject(goal, GoalReason::invalid_goal, why); };
+  if (goal.id.empty()) return invalid("goal id is empty");
+  if (!r_now.allFinite()) return reject(goal, GoalReason::rig_not_ready, "the rig's centroid estimate is not finite");
+  if (goal.payload_mass < 0 || !std::isfinite(goal.payload_mass)) return invalid("payload mass must be >= 0");
   if (goal.kind == GoalKind::periodic &&
       (!(goal.periodic.period > 0) || !std::isfinite(goal.periodic.period) || goal.periodic.periods < 1))
-    return reject(goal, "a periodic goal needs a finite period > 0 and at least one period");
-  if (goal.kind == GoalKind::waypoints && goal.waypoints.empty()) return reject(goal, "no waypoints");
-  if (!std::isfinite(goal.duration) || goal.duration < 0) return reject(goal, "duration must be finite and >= 0");
+    return invalid("a periodic goal needs a finite period > 0 and at least one period");
+  if (goal.kind == GoalKind::waypoints && goal.waypoints.empty()) return invalid("no waypoints");
+  if (!std::isfinite(goal.duration) || goal.duration < 0) return invalid("duration must be finite and >= 0");
 
   Path path = plan_goal(goal, r_now, options_.limits);
   Wrench load;  // the payload's weight is the rig's business only when gravity is on; the IK accounts for it
   const PathCheck check = check_path(mechanism, path, load, options_.check_period);
   if (!check.ok) {
-    GoalUpdate u = reject(goal, check.reason);
+    GoalUpdate u = reject(goal, GoalReason::out_of_workspace, check.reason);
     u.first_failing_time = check.t_fail;
     u.duration = path.duration();
     return u;
@@ -105,9 +130,10 @@ std::optional<GoalUpdate> GoalRunner::cancel(const std::string& id, std::int64_t
   return u;
 }
 
-std::optional<GoalUpdate> GoalRunner::abort(const std::string& reason) {
+std::optional<GoalUpdate> GoalRunner::abort(GoalReason code, const std::string& reason) {
   if (!running_) return std::nullopt;
   GoalUpdate u = update(GoalState::aborted, reason);
+  u.reason_code = code;
   u.progress = progress() ? progress()->progress : 0.0;
   running_.reset();
   rest_valid_ = false;
@@ -176,7 +202,7 @@ std::optional<GoalUpdate> GoalRunner::observe(std::int64_t t_ns, const Vec3& r_m
       char reason[160];
       std::snprintf(reason, sizeof reason, "tracking error %.4f m over its bound %.4f m", error,
                     options_.tracking_bound);
-      return abort(reason);
+      return abort(GoalReason::tracking_error, reason);
     }
     return std::nullopt;
   }

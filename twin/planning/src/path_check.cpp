@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "tt/core/workspace.hpp"
 
@@ -14,32 +15,25 @@ std::string format_vector(const Vec3& v) {
   return buffer;
 }
 
-// The first limit the sample breaks, or an empty string.
-std::string first_violation(const Mechanism& mechanism, const CentroidSample& sample, const Wrench& load) {
-  if (!sample.position.allFinite() || !sample.velocity.allFinite() || !sample.acceleration.allFinite())
-    return "non-finite centroid";
+// The limits the sample breaks (empty when none), and the text that names them.
+LimitViolations violations_at(const Mechanism& mechanism, const CentroidSample& sample, const Wrench& load,
+                              std::string& reason) {
+  LimitViolations out;
+  if (!sample.position.allFinite() || !sample.velocity.allFinite() || !sample.acceleration.allFinite()) {
+    out.push_back({.limit = Limit::not_finite, .quantity = Quantity::centroid});
+    reason = "non-finite centroid";
+    return out;
+  }
   const WorkspaceVerdict verdict = check_workspace(mechanism, sample.position, load);
   if (!verdict.ok) {
-    std::string reason = "outside the workspace (";
-    for (std::size_t i = 0; i < verdict.violations.size(); ++i)
-      reason += (i ? ", " : "") + verdict.violations[i];
-    return reason + ") at r = " + format_vector(sample.position);
+    reason = "outside the workspace (" + names(verdict.violations) + ") at r = " + format_vector(sample.position);
+    return verdict.violations;
   }
   const ActuatorRates rates = actuator_rates(mechanism, sample);
-  for (int i = 0; i < 3; ++i) {
-    char buffer[160];
-    if (std::abs(rates.rate[i]) > mechanism.actuator.speed_max) {
-      std::snprintf(buffer, sizeof buffer, "actuator %d speed %.3f m/s over its limit %.3f m/s", i,
-                    std::abs(rates.rate[i]), mechanism.actuator.speed_max);
-      return buffer;
-    }
-    if (std::abs(rates.acceleration[i]) > mechanism.actuator.acceleration_max) {
-      std::snprintf(buffer, sizeof buffer, "actuator %d acceleration %.3f m/s^2 over its limit %.3f m/s^2", i,
-                    std::abs(rates.acceleration[i]), mechanism.actuator.acceleration_max);
-      return buffer;
-    }
-  }
-  return {};
+  check_speed(mechanism, Quantity::length_rate, rates.rate, out);
+  check_acceleration(mechanism, rates.acceleration, out);
+  if (!out.empty()) reason = describe(out.front());
+  return out;
 }
 
 }  // namespace
@@ -61,12 +55,13 @@ ActuatorRates actuator_rates(const Mechanism& mechanism, const CentroidSample& c
 
 PathCheck check_path(const Mechanism& mechanism, const Path& path, const Wrench& load, double dt) {
   const double T = path.duration();
-  if (!std::isfinite(T)) return {false, 0.0, "non-finite path duration"};
+  if (!std::isfinite(T)) return {false, 0.0, {{.limit = Limit::not_finite}}, "non-finite path duration"};
   const long steps = static_cast<long>(std::ceil(T / dt));
   for (long n = 0; n <= steps; ++n) {
     const double t = std::min(T, static_cast<double>(n) * dt);
-    const std::string reason = first_violation(mechanism, path.sample(t), load);
-    if (!reason.empty()) return {false, t, reason};
+    std::string reason;
+    LimitViolations violations = violations_at(mechanism, path.sample(t), load, reason);
+    if (!violations.empty()) return {false, t, std::move(violations), std::move(reason)};
   }
   return {};
 }

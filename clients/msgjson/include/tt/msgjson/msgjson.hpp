@@ -38,6 +38,7 @@ namespace tt::msgjson {
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::ActuatorModel) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::GoalKind) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::GoalState) noexcept;
+[[nodiscard]] std::span<const std::string_view> enum_names(tt::GoalReason) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::IkReason) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::RigMode) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept;

@@ -13,6 +13,7 @@ namespace tt::convert {
 /// (0, a, 0) cos wt, with (a, b) = radii.
 [[nodiscard]] planning::GoalRequest goal_request_from(const tt::Goal& goal);
 
+[[nodiscard]] tt::GoalReason goal_reason_from(planning::GoalReason reason);
 [[nodiscard]] tt::GoalStatus goal_status_from(const planning::GoalUpdate& update);
 [[nodiscard]] tt::Setpoint setpoint_from(const planning::SetpointOut& setpoint);
 

@@ -11,13 +11,16 @@ namespace tt::rig {
 
 enum class RigMode { disabled, enabled, fault, estop };
 
-/// Fault bits as RigState.fault_flags carries them (RIG_FAULT_* of idl/RigState.idl).
+/// Fault bits as RigState.fault_flags carries them (RIG_FAULT_* of idl/RigState.idl; tt::convert checks at
+/// compile time that they agree).
 namespace fault {
 inline constexpr std::uint32_t command_timeout = 1;
 inline constexpr std::uint32_t estop = 2;
 inline constexpr std::uint32_t stroke_limit = 4;
 inline constexpr std::uint32_t force_limit = 8;
 inline constexpr std::uint32_t cable_slack = 16;
+inline constexpr std::uint32_t communication = 32;
+inline constexpr std::uint32_t controller = 64;
 inline constexpr std::uint32_t internal = 128;
 }  // namespace fault
 

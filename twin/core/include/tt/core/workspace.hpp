@@ -1,15 +1,14 @@
 #pragma once
 // Is a pose one the rig may be sent to? Every limit is checked and every violation named.
 
-#include <string>
-#include <vector>
+#include "tt/core/limits.hpp"
 #include "tt/core/statics.hpp"
 
 namespace tt {
 
 struct WorkspaceVerdict {
   bool ok{false};
-  std::vector<std::string> violations;  ///< e.g. "stroke_max[1]", "force_min[0]", "cable_slack[2]", "unstable", "singular"
+  LimitViolations violations;           ///< in the order check_equilibrium() names; name() gives "stroke_max[1]"
   double condition_number{0.0};         ///< of the actuator Jacobian dl/dr at the pose
   StaticsResult statics{};
 };
@@ -20,12 +19,9 @@ struct WorkspaceVerdict {
 [[nodiscard]] WorkspaceVerdict check_workspace(const Mechanism& mechanism, const Vec3& r_world,
                                                const Wrench& load = {});
 
-/// The same checks on an equilibrium already computed (e.g. by forward_statics). Violation names, in this
-/// order: "no_equilibrium" (statics did not converge: nothing else is checked), "below_base" (r_z <= 0, a
-/// mirror solution), "stroke_min[i]",
-/// "stroke_max[i]", "force_min[i]" (f_i below actuator.force_min, or f_i <= 0: the strut would pull),
-/// "force_max[i]", "cable_slack[i]" (T_i <= cable_tension_min, or T_i <= 0), "unstable", "singular"
-/// (condition number of dl/dr above condition_number_max).
+/// The same checks on an equilibrium already computed (e.g. by forward_statics). Violations, in this order:
+/// no_equilibrium (statics did not converge: nothing else is checked), below_base, stroke_min / stroke_max per
+/// actuator, force_min / force_max per actuator, cable_slack per cable, unstable, singular (tt/core/limits.hpp).
 [[nodiscard]] WorkspaceVerdict check_equilibrium(const Mechanism& mechanism, const StaticsResult& statics);
 
 }  // namespace tt

@@ -14,14 +14,14 @@
 // goal id restarts it too unless `continue_across_goals` (the default), none of the above, and its first setpoint
 // continues the previous one's motion (position and velocity within 0.1 mm and 0.01 m/s of the extrapolation; a
 // goal started at rest after an aborted one does not): then the orientation state carries over, because the
-// platform's motion does (a start at rest there leaves the previous goal's orientation oscillation uncompensated:
-// 0.44 mm instead of 5 um on the servo twin's second goal, setpoint_ik_twin_test).
+// platform's motion does (a start at rest there would leave the previous goal's orientation oscillation
+// uncompensated; setpoint_ik_twin_test measures the difference).
 // Quasi-static mode answers each setpoint on its own with quasi_static().
 //
 // A repeat of the last accepted setpoint (same goal, stamp, payload and centroid: the planner re-sends a setpoint
 // whose state has not come back) is answered with the same command and leaves the state alone. Treating it as a
 // stamp that did not advance would restart the feed-forward at rest in mid-motion, where the command it gives
-// breaks the speed limits (seen across hosts after a lost link).
+// breaks the speed limits.
 //
 // Checks (all violations are named in reason_text; `reason` is the first in this order):
 //   not_finite        NaN or infinity in the setpoint (or its payload), or in the result
@@ -46,7 +46,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "tt/core/workspace.hpp"
 #include "tt/feedforward/feedforward.hpp"
 
 namespace tt::feedforward {
@@ -81,9 +83,9 @@ enum class IkReason {
 struct SetpointIkOptions {
   IkMode mode{IkMode::dynamic};
   /// A longer gap between consecutive stamps restarts the feed-forward at rest [s]. Shorter gaps (setpoints
-  /// lost on a loaded host or link) are integrated across: 80 ms lost mid-circle leave the commands within 0.4 um
-  /// of the unbroken stream's, 200 ms within 42 um, where a restart at rest is 11 mm off (setpoint_ik_test). Just
-  /// over the rig's command timeout (0.2 s): any silence a moving rig survives is integrated across.
+  /// lost on a loaded host or link) are integrated across, which stays far closer to the unbroken stream than a
+  /// restart at rest (setpoint_ik_test). Just over the rig's command timeout (0.2 s): any silence a moving rig
+  /// survives is integrated across.
   double max_gap{0.25};
   /// Accepted setpoints are reported at least this far apart in stamp time, besides changes and starts [s].
   double report_period{0.2};
@@ -148,8 +150,26 @@ class SetpointIk {
     IkCommand last_command;     // what the setpoint at last_ns got (a repeat gets it again)
     Evaluation last_evaluation;
   };
+  struct Violation {  // one broken limit as the answer names it
+    IkReason reason;
+    std::string text;
+  };
+  struct Step {  // what one setpoint does to the feed-forward
+    Evaluation evaluation;
+    Track track;               // the track after it (kept only when the setpoint is accepted)
+    bool restarted{false};
+    std::string note;          // why it restarted, or that it continues across goals
+  };
   [[nodiscard]] bool is_repeat(const SetpointInput& setpoint) const;
   [[nodiscard]] SetpointAnswer answer(const SetpointInput& setpoint);
+  /// Why the dynamic feed-forward cannot continue its track with this setpoint; empty when it can.
+  [[nodiscard]] std::string restart_reason(const SetpointInput& setpoint, bool first_of_goal) const;
+  [[nodiscard]] Step step_quasi_static(const FeedForwardModel& model, const SetpointInput& setpoint) const;
+  /// Throws std::runtime_error when there is no equilibrium to restart from.
+  [[nodiscard]] Step step_dynamic(const FeedForwardModel& model, const SetpointInput& setpoint, bool first_of_goal);
+  /// The limits where the rig would rest (any mode) and of the command at the pose it is for.
+  [[nodiscard]] std::vector<Violation> violations(const FeedForwardModel& model, const SetpointInput& setpoint,
+                                                  const WorkspaceVerdict& rest, const Step& step) const;
   [[nodiscard]] const FeedForwardModel& model_with_payload(double payload_mass);
   void decide_report(const SetpointInput& setpoint, SetpointAnswer& out);
 

@@ -35,11 +35,32 @@ struct GoalRequest {
 enum class GoalState { accepted, rejected, executing, succeeded, aborted, cancelled };
 [[nodiscard]] const char* to_string(GoalState state);
 
+/// Why a goal was rejected or ended as it did (tt::GoalReason on the wire): what clients decide on.
+enum class GoalReason {
+  none,
+  no_rig,            ///< no rig description or state yet
+  rig_disabled,      ///< the rig is DISABLED
+  no_ik,             ///< no IK service reports RUNNING
+  rig_not_ready,     ///< the rig is in FAULT or ESTOP, silent, or without a pose estimate
+  busy,              ///< another goal executes
+  invalid_goal,      ///< malformed parameters
+  out_of_workspace,  ///< the path breaks a limit (first_failing_time, PathCheck::violations)
+  rig_fault,         ///< the rig left ENABLED while the goal ran
+  rig_silent,        ///< no rig state within the deadline
+  loop_stalled,      ///< sim time: no rig state for an outstanding setpoint
+  ik_lost,           ///< no IK service alive any more
+  tracking_error,    ///< estimated centroid beyond the tracking bound
+  cancelled,         ///< a client cancelled it
+  internal,
+};
+[[nodiscard]] const char* to_string(GoalReason reason);
+
 /// What the adapter publishes as GoalStatus.
 struct GoalUpdate {
   std::string id;
   GoalState state{GoalState::accepted};
-  std::string reason;
+  GoalReason reason_code{GoalReason::none};
+  std::string reason;               ///< for people
   double progress{0.0};             ///< 0..1
   double duration{0.0};             ///< planned duration [s]
   double first_failing_time{-1.0};  ///< rejected: path time of the first failing sample [s]
@@ -71,12 +92,12 @@ class GoalRunner {
   [[nodiscard]] GoalUpdate submit(const Mechanism& mechanism, const GoalRequest& goal, const Vec3& r_now,
                                   std::int64_t now_ns);
   /// Refuses a goal without planning it (no rig yet, rig disabled, ...).
-  [[nodiscard]] GoalUpdate reject(const GoalRequest& goal, const std::string& reason) const;
+  [[nodiscard]] GoalUpdate reject(const GoalRequest& goal, GoalReason code, const std::string& reason) const;
 
   /// Starts a smooth stop of the running goal; nullopt when `id` is not the running goal.
   [[nodiscard]] std::optional<GoalUpdate> cancel(const std::string& id, std::int64_t now_ns);
   /// Ends the running goal at once (rig fault, rig silent): no more setpoints. nullopt when idle.
-  [[nodiscard]] std::optional<GoalUpdate> abort(const std::string& reason);
+  [[nodiscard]] std::optional<GoalUpdate> abort(GoalReason code, const std::string& reason);
 
   /// The setpoint for stamp t_ns, or nullopt when no goal runs. After the last setpoint of a goal, finished()
   /// returns its final update once.

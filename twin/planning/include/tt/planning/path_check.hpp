@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "tt/core/limits.hpp"
 #include "tt/core/statics.hpp"
 #include "tt/planning/path.hpp"
 
@@ -12,7 +13,8 @@ namespace tt::planning {
 struct PathCheck {
   bool ok{true};
   double t_fail{0.0};     ///< first failing time from the start of the path [s]
-  std::string reason;     ///< e.g. "stroke_max[1] at r = [..]" or "actuator speed 1.8 m/s > 1.5 m/s (actuator 2)"
+  LimitViolations violations;  ///< at t_fail: the workspace's, or else the speed and acceleration limits'
+  std::string reason;     ///< for people, e.g. "outside the workspace (stroke_max[1]) at r = [..]"
 };
 
 /// Samples the path every `dt` seconds (and at its end).
