@@ -40,7 +40,7 @@ class Emulator {
  private:
   static tt::rig_emulator::ControllerOptions options() {
     tt::rig_emulator::ControllerOptions o;
-    o.model.actuator.model = tt::dynamics::ActuatorModel::hydraulic;
+    o.model.actuator.kind = tt::ActuatorKind::hydraulic;
     return o;
   }
   tt::rig_emulator::Controller controller_;

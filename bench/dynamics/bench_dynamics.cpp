@@ -18,15 +18,15 @@ namespace {
 enum class Stepping { schedule, set_command };
 
 // rtol 0: the model's default tolerances.
-void run_eq31(benchmark::State& bench, ActuatorModel kind, double rtol, Stepping stepping = Stepping::schedule) {
+void run_eq31(benchmark::State& bench, ActuatorKind kind, double rtol, Stepping stepping = Stepping::schedule) {
   Model model{};
-  model.actuator.model = kind;
+  model.actuator.kind = kind;
   if (rtol > 0.0) {
     model.integrator.relative_tolerance = rtol;
     model.integrator.absolute_tolerance_position = rtol * 1e-3;  // as the defaults: rtol 1e-7, 1e-10 m, 1e-8 m/s
     model.integrator.absolute_tolerance_velocity = rtol * 1e-1;
   }
-  const double scale = kind == ActuatorModel::servo ? 1.0 + model.mechanism.k / model.actuator.servo.k_a : 1.0;
+  const double scale = kind == ActuatorKind::servo ? 1.0 + model.mechanism.k / model.actuator.servo.k_a : 1.0;
   const CommandSchedule commands = ik_command_schedule(model.mechanism, [](double t) { return paper_eq31(t); }, scale);
   const State start = equilibrium_state(model, paper_eq31(0.0).position);
   const double duration = 10.0;
@@ -69,16 +69,16 @@ void run_eq31(benchmark::State& bench, ActuatorModel kind, double rtol, Stepping
                                     static_cast<double>(stats.rhs_evaluations + stats.jacobian_rhs_evaluations);
 }
 
-void BM_Eq31Servo(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 0.0); }
-void BM_Eq31Hydraulic(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 0.0); }
-void BM_Eq31Rigid(benchmark::State& s) { run_eq31(s, ActuatorModel::rigid, 0.0); }
-void BM_Eq31ServoTight(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 1e-8); }
-void BM_Eq31ServoLoose(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 1e-6); }
-void BM_Eq31HydraulicLoose(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 1e-6); }
-void BM_Eq31HydraulicTight(benchmark::State& s) { run_eq31(s, ActuatorModel::hydraulic, 1e-8); }
-void BM_Eq31ServoSetCommand(benchmark::State& s) { run_eq31(s, ActuatorModel::servo, 0.0, Stepping::set_command); }
+void BM_Eq31Servo(benchmark::State& s) { run_eq31(s, ActuatorKind::servo, 0.0); }
+void BM_Eq31Hydraulic(benchmark::State& s) { run_eq31(s, ActuatorKind::hydraulic, 0.0); }
+void BM_Eq31Rigid(benchmark::State& s) { run_eq31(s, ActuatorKind::rigid, 0.0); }
+void BM_Eq31ServoTight(benchmark::State& s) { run_eq31(s, ActuatorKind::servo, 1e-8); }
+void BM_Eq31ServoLoose(benchmark::State& s) { run_eq31(s, ActuatorKind::servo, 1e-6); }
+void BM_Eq31HydraulicLoose(benchmark::State& s) { run_eq31(s, ActuatorKind::hydraulic, 1e-6); }
+void BM_Eq31HydraulicTight(benchmark::State& s) { run_eq31(s, ActuatorKind::hydraulic, 1e-8); }
+void BM_Eq31ServoSetCommand(benchmark::State& s) { run_eq31(s, ActuatorKind::servo, 0.0, Stepping::set_command); }
 void BM_Eq31HydraulicSetCommand(benchmark::State& s) {
-  run_eq31(s, ActuatorModel::hydraulic, 0.0, Stepping::set_command);
+  run_eq31(s, ActuatorKind::hydraulic, 0.0, Stepping::set_command);
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ double oil_column_frequency(Model model) {
 
 int main() {
   Model model{};
-  model.actuator.model = ActuatorModel::hydraulic;
+  model.actuator.kind = ActuatorKind::hydraulic;
   // Figures to print, not a real-time run: integrate far below the digits shown.
   model.integrator.relative_tolerance = 1e-10;
   model.integrator.absolute_tolerance_position = 1e-13;

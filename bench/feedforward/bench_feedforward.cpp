@@ -38,7 +38,9 @@ BENCHMARK(BM_StepPerSetpoint);
 // The hydraulic inversion evaluates three times (the spool-lag term needs the spool rate).
 void BM_StepPerSetpointHydraulic(benchmark::State& st) {
   FeedForwardModel model = paper_servo_model();
-  model.actuator = ActuatorKind::hydraulic;
+  model.actuator.kind = tt::ActuatorKind::hydraulic;
+  model.actuator.hydraulic.no_load_speed = 1.5;  // the reference valve of PHYSICS.md §5
+  model.actuator.hydraulic.feedforward_gain = 1.0 / 1.5;
   const CentroidPath path = paper_eq32_path();
   OrientationState s = consistent_hydraulics(model, OrientationState{}, path(0.0));
   PathPoint from = path(0.0);

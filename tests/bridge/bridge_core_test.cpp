@@ -22,7 +22,7 @@ constexpr std::int64_t kMs = 1'000'000;
 mm::Result<mm::ControllerStatus> status_at_rest(std::uint16_t heartbeat, int dither = 0) {
   const tt::Mechanism mech = tt::paper_mechanism();
   const tt::Vec3 l = tt::inverse_kinematics(mech, tt::Vec3(0, 0, 0.5)).length;
-  const tt::dynamics::HydraulicParams h;
+  const tt::HydraulicParams h;
   mm::ControllerStatus s;
   s.heartbeat = heartbeat;
   for (int i = 0; i < 3; ++i) {
@@ -223,7 +223,7 @@ TEST(BridgeCore, ForcesAtRestThatDisagreeWithTheMechanismFault) {
   tt::bridge::CycleOutput out;
   for (int k = 0; k < 100; ++k, t += 2 * kMs) {
     auto s = status_at_rest(++hb, k % 2);
-    s.value->axis[1].pressure_a += 30.0 / tt::dynamics::HydraulicParams{}.area_a();  // +30 N on actuator 1
+    s.value->axis[1].pressure_a += 30.0 / tt::HydraulicParams{}.area_a();  // +30 N on actuator 1
     out = core.cycle(t, t, s);
   }
   EXPECT_EQ(out.state->mode(), tt::RIG_MODE_FAULT);
@@ -300,7 +300,7 @@ namespace {
 /// cylinder's pressures show while it moves).
 mm::Result<mm::ControllerStatus> status_moving(std::uint16_t heartbeat, const tt::Vec3& length, double velocity,
                                                const tt::Vec3& f_platform) {
-  const tt::dynamics::HydraulicParams h;
+  const tt::HydraulicParams h;
   const double friction = h.viscous_friction * velocity + h.coulomb_friction * std::tanh(velocity / h.coulomb_speed);
   mm::ControllerStatus s;
   s.heartbeat = heartbeat;

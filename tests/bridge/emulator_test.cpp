@@ -16,7 +16,7 @@ namespace {
 
 ControllerOptions hydraulic_options() {
   ControllerOptions o;
-  o.model.actuator.model = tt::dynamics::ActuatorModel::hydraulic;
+  o.model.actuator.kind = tt::ActuatorKind::hydraulic;
   return o;
 }
 

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "tt/convert/rig_description.hpp"
+#include "tt/convert/dynamics_model.hpp"
+#include "tt/convert/feedforward_model.hpp"
 #include "tt/msgs/RigDescriptionPubSubTypes.h"
 
 namespace tt::convert {
@@ -21,7 +22,7 @@ dynamics::Model unusual_model() {
   model.mechanism.platform.inertia_body = Eigen::Vector3d(0.02, 0.021, 0.04).asDiagonal();
   model.payload_mass = 0.7;
   model.gravity = true;
-  model.actuator.model = dynamics::ActuatorModel::hydraulic;
+  model.actuator.kind = ActuatorKind::hydraulic;
   model.actuator.servo.k_a = 2e5;
   model.actuator.servo.c_a = 900;
   model.actuator.hydraulic.no_load_speed = 2.4;
@@ -54,7 +55,7 @@ TEST(RigDescription, ModelSurvivesDescriptionAndWire) {
   EXPECT_EQ(back.payload_mass, model.payload_mass);
   EXPECT_EQ(back.gravity, model.gravity);
   EXPECT_DOUBLE_EQ(back.gravity_acceleration, model.gravity_acceleration);
-  EXPECT_EQ(back.actuator.model, model.actuator.model);
+  EXPECT_EQ(back.actuator.kind, model.actuator.kind);
   EXPECT_EQ(back.actuator.servo.k_a, model.actuator.servo.k_a);
   EXPECT_EQ(back.actuator.hydraulic.position_gain, model.actuator.hydraulic.position_gain);
   // The wire carries the valve coefficient; the no-load speed it implies is recovered.
@@ -63,11 +64,11 @@ TEST(RigDescription, ModelSurvivesDescriptionAndWire) {
 
 TEST(RigDescription, FeedForwardCompensatesTheServoItIsTold) {
   dynamics::Model model = unusual_model();
-  model.actuator.model = dynamics::ActuatorModel::servo;
+  model.actuator.kind = ActuatorKind::servo;
   const auto ff = feedforward_model_from(describe_rig(model, Backend::hardware, "1", 0.2), 0.3);
-  EXPECT_EQ(ff.actuator, feedforward::ActuatorKind::servo);
-  EXPECT_EQ(ff.actuator_stiffness, 2e5);
-  EXPECT_EQ(ff.actuator_damping, 900);
+  EXPECT_EQ(ff.actuator.kind, ActuatorKind::servo);
+  EXPECT_EQ(ff.actuator.servo.k_a, 2e5);
+  EXPECT_EQ(ff.actuator.servo.c_a, 900);
   EXPECT_TRUE(ff.gravity);
   EXPECT_DOUBLE_EQ(ff.payload_mass, 0.7 + 0.3);
 }
@@ -75,24 +76,24 @@ TEST(RigDescription, FeedForwardCompensatesTheServoItIsTold) {
 TEST(RigDescription, FeedForwardInvertsTheHydraulicsItIsTold) {
   const dynamics::Model model = unusual_model();  // hydraulic, 2.4 m/s valve, K_p 55
   const auto ff = feedforward_model_from(through_the_wire(describe_rig(model, Backend::twin, "1", 0.2)), 0.0);
-  ASSERT_EQ(ff.actuator, feedforward::ActuatorKind::hydraulic);
-  const dynamics::HydraulicParams& h = model.actuator.hydraulic;
-  EXPECT_EQ(ff.hydraulic.bore_diameter, h.bore_diameter);
-  EXPECT_EQ(ff.hydraulic.rod_diameter, h.rod_diameter);
-  EXPECT_EQ(ff.hydraulic.dead_volume, h.dead_volume);
-  EXPECT_EQ(ff.hydraulic.bulk_modulus, h.bulk_modulus);
-  EXPECT_EQ(ff.hydraulic.supply_pressure, h.supply_pressure);
-  EXPECT_EQ(ff.hydraulic.tank_pressure, h.tank_pressure);
-  EXPECT_EQ(ff.hydraulic.spool_time_constant, h.spool_time_constant);
-  EXPECT_EQ(ff.hydraulic.position_gain, 55.0);
-  EXPECT_EQ(ff.hydraulic.feedforward_gain, h.feedforward_gain);
-  EXPECT_EQ(ff.hydraulic.viscous_friction, h.viscous_friction);
-  EXPECT_EQ(ff.hydraulic.coulomb_friction, h.coulomb_friction);
-  EXPECT_EQ(ff.hydraulic.coulomb_speed, h.coulomb_speed);
-  EXPECT_EQ(ff.hydraulic.pressure_smoothing, h.pressure_smoothing);
-  EXPECT_NEAR(ff.hydraulic.no_load_speed, 2.4, 1e-12);
-  // The twin's and the feed-forward's valve coefficients (two implementations of one definition) agree.
-  EXPECT_NEAR(ff.hydraulic.valve_coefficient(), h.valve_coefficient(), 1e-15 * h.valve_coefficient());
+  ASSERT_EQ(ff.actuator.kind, ActuatorKind::hydraulic);
+  const HydraulicParams& h = model.actuator.hydraulic;
+  EXPECT_EQ(ff.actuator.hydraulic.bore_diameter, h.bore_diameter);
+  EXPECT_EQ(ff.actuator.hydraulic.rod_diameter, h.rod_diameter);
+  EXPECT_EQ(ff.actuator.hydraulic.dead_volume, h.dead_volume);
+  EXPECT_EQ(ff.actuator.hydraulic.bulk_modulus, h.bulk_modulus);
+  EXPECT_EQ(ff.actuator.hydraulic.supply_pressure, h.supply_pressure);
+  EXPECT_EQ(ff.actuator.hydraulic.tank_pressure, h.tank_pressure);
+  EXPECT_EQ(ff.actuator.hydraulic.spool_time_constant, h.spool_time_constant);
+  EXPECT_EQ(ff.actuator.hydraulic.position_gain, 55.0);
+  EXPECT_EQ(ff.actuator.hydraulic.feedforward_gain, h.feedforward_gain);
+  EXPECT_EQ(ff.actuator.hydraulic.viscous_friction, h.viscous_friction);
+  EXPECT_EQ(ff.actuator.hydraulic.coulomb_friction, h.coulomb_friction);
+  EXPECT_EQ(ff.actuator.hydraulic.coulomb_speed, h.coulomb_speed);
+  EXPECT_EQ(ff.actuator.hydraulic.pressure_smoothing, h.pressure_smoothing);
+  EXPECT_NEAR(ff.actuator.hydraulic.no_load_speed, 2.4, 1e-12);
+  // The valve coefficient the description carries gives back the twin's.
+  EXPECT_NEAR(ff.actuator.hydraulic.valve_coefficient(), h.valve_coefficient(), 1e-15 * h.valve_coefficient());
   EXPECT_EQ(ff.mechanism.actuator.length_max, model.mechanism.actuator.length_max);
 }
 

@@ -9,6 +9,7 @@ function(tt_core_test name)
 endfunction()
 
 tt_core_test(test_mechanism)
+tt_core_test(test_actuator)
 tt_core_test(test_kinematics)
 tt_core_test(test_statics)
 tt_core_test(test_statics_jacobian)

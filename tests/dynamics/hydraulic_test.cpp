@@ -14,7 +14,7 @@ namespace {
 
 Model hydraulic_model() {
   Model m{};
-  m.actuator.model = ActuatorModel::hydraulic;
+  m.actuator.kind = ActuatorKind::hydraulic;
   return m;
 }
 

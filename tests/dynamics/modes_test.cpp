@@ -83,7 +83,7 @@ void expect_frequencies(const std::vector<double>& measured, const std::vector<d
 
 std::vector<double> freqs(const nlohmann::json& j) { return j.get<std::vector<double>>(); }
 
-Model base_model(const nlohmann::json& params, ActuatorModel kind) {
+Model base_model(const nlohmann::json& params, ActuatorKind kind) {
   Model m{};
   m.mechanism.d = params.at("d");
   m.mechanism.D = params.at("D");
@@ -91,7 +91,7 @@ Model base_model(const nlohmann::json& params, ActuatorModel kind) {
   m.mechanism.platform.mass = params.at("m");
   m.mechanism.platform.inertia_body = testing::mat3(params.at("Ib"));
   m.mechanism.spring_damping = 0.0;
-  m.actuator.model = kind;
+  m.actuator.kind = kind;
   m.actuator.servo.c_a = 0.0;
   m.integrator.relative_tolerance = 1e-11;
   m.integrator.absolute_tolerance_position = 1e-15;
@@ -107,13 +107,13 @@ std::vector<double> rigid_frequencies_at(const Model& model, const Vec3& r) {
 TEST(Modes, RigidActuatorsUnloadedAtCentreMatchRefdata) {
   const auto ref = load_refdata("modes.json");
   const auto& c = ref.at("lamina_r_0_0_0p4");
-  expect_frequencies(rigid_frequencies_at(base_model(ref.at("params"), ActuatorModel::rigid), vec3(c.at("r"))),
+  expect_frequencies(rigid_frequencies_at(base_model(ref.at("params"), ActuatorKind::rigid), vec3(c.at("r"))),
                      freqs(c.at("freqs_Hz")));
 }
 
 TEST(Modes, PointMassPlatformMatchesRefdata) {
   const auto ref = load_refdata("modes.json");
-  Model model = base_model(ref.at("params"), ActuatorModel::rigid);
+  Model model = base_model(ref.at("params"), ActuatorKind::rigid);
   const double md2 = model.mechanism.platform.mass * model.mechanism.d * model.mechanism.d;
   model.mechanism.platform.inertia_body = Vec3(md2 / 2.0, md2 / 2.0, md2).asDiagonal();
   const auto& c = ref.at("pointmass_nodes_r_0_0_0p4");
@@ -122,7 +122,7 @@ TEST(Modes, PointMassPlatformMatchesRefdata) {
 
 TEST(Modes, RigidActuatorsOverHeightScanMatchRefdata) {
   const auto ref = load_refdata("modes.json");
-  const Model model = base_model(ref.at("params"), ActuatorModel::rigid);
+  const Model model = base_model(ref.at("params"), ActuatorKind::rigid);
   for (const auto& c : ref.at("lamina_z_scan")) {
     SCOPED_TRACE(c.at("z").get<double>());
     expect_frequencies(rigid_frequencies_at(model, Vec3(0.0, 0.0, c.at("z").get<double>())), freqs(c.at("freqs_Hz")));
@@ -131,7 +131,7 @@ TEST(Modes, RigidActuatorsOverHeightScanMatchRefdata) {
 
 TEST(Modes, RigidActuatorsAlongEq31MatchRefdata) {
   const auto ref = load_refdata("modes.json");
-  const Model model = base_model(ref.at("params"), ActuatorModel::rigid);
+  const Model model = base_model(ref.at("params"), ActuatorKind::rigid);
   for (const auto& c : ref.at("lamina_traj31")) {
     const double t = c.at("t");
     SCOPED_TRACE(t);
@@ -141,7 +141,7 @@ TEST(Modes, RigidActuatorsAlongEq31MatchRefdata) {
 
 TEST(Modes, RigidActuatorsUnderGravityMatchRefdata) {
   const auto ref = load_refdata("modes.json");
-  Model model = base_model(ref.at("params"), ActuatorModel::rigid);
+  Model model = base_model(ref.at("params"), ActuatorKind::rigid);
   model.gravity = true;
   model.gravity_acceleration = ref.at("units").at("g");
   const auto& c = ref.at("lamina_gravity_m2_r_0_0_0p4");
@@ -157,7 +157,7 @@ TEST(Modes, ServoActuatorsSixModesMatchRefdata) {
   for (const auto& c : ref.at("servo_6dof_r_0_0_0p4")) {
     const double k_a = c.at("k_a");
     SCOPED_TRACE(k_a);
-    Model model = base_model(ref.at("params"), ActuatorModel::servo);
+    Model model = base_model(ref.at("params"), ActuatorKind::servo);
     model.actuator.servo.k_a = k_a;
     Vec3 force;
     const State eq = equilibrium_state(model, Vec3(0.0, 0.0, 0.4), &force);

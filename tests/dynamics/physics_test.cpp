@@ -10,10 +10,10 @@
 namespace tt::dynamics {
 namespace {
 
-Model undamped(ActuatorModel kind) {
+Model undamped(ActuatorKind kind) {
   Model m{};
   m.mechanism.spring_damping = 0.0;
-  m.actuator.model = kind;
+  m.actuator.kind = kind;
   m.actuator.servo.c_a = 0.0;
   m.integrator.relative_tolerance = 1e-11;
   m.integrator.absolute_tolerance_position = 1e-13;
@@ -29,7 +29,7 @@ State kicked_state(const Model& model, const Vec3& r) {
   return s;
 }
 
-void expect_energy_conserved(ActuatorModel kind, bool gravity) {
+void expect_energy_conserved(ActuatorKind kind, bool gravity) {
   Model model = undamped(kind);
   model.gravity = gravity;
   Vec3 force;
@@ -52,13 +52,13 @@ void expect_energy_conserved(ActuatorModel kind, bool gravity) {
   EXPECT_GT(moved, 1e-3);
 }
 
-TEST(Energy, ServoWithoutDampingConservesEnergyOverTenSeconds) { expect_energy_conserved(ActuatorModel::servo, false); }
-TEST(Energy, RigidWithoutDampingConservesEnergyOverTenSeconds) { expect_energy_conserved(ActuatorModel::rigid, false); }
-TEST(Energy, ServoWithGravityWithoutDampingConservesEnergy) { expect_energy_conserved(ActuatorModel::servo, true); }
+TEST(Energy, ServoWithoutDampingConservesEnergyOverTenSeconds) { expect_energy_conserved(ActuatorKind::servo, false); }
+TEST(Energy, RigidWithoutDampingConservesEnergyOverTenSeconds) { expect_energy_conserved(ActuatorKind::rigid, false); }
+TEST(Energy, ServoWithGravityWithoutDampingConservesEnergy) { expect_energy_conserved(ActuatorKind::servo, true); }
 
 TEST(Energy, SpringDampingDissipates) {
   Model model{};
-  model.actuator.model = ActuatorModel::rigid;
+  model.actuator.kind = ActuatorKind::rigid;
   const State start = kicked_state(model, Vec3(0.0, 0.0, 0.4));
   const Vec3 hold = holding_command(model, start, Vec3::Zero());
   Simulator sim(model, start, CommandSchedule::constant(hold));
@@ -72,9 +72,9 @@ TEST(Energy, SpringDampingDissipates) {
 }
 
 // Gravity on, command held: the platform comes to rest at the core's loaded forward statics.
-void expect_settles_at_forward_statics(ActuatorModel kind) {
+void expect_settles_at_forward_statics(ActuatorKind kind) {
   Model model{};
-  model.actuator.model = kind;
+  model.actuator.kind = kind;
   model.gravity = true;
   model.payload_mass = 1.5;
   model.mechanism.spring_damping = 40.0;  // the 4-5 Hz modes then decay with a time constant of about 1 s
@@ -86,14 +86,14 @@ void expect_settles_at_forward_statics(ActuatorModel kind) {
   const Loading unloaded = inverse_kinematics(model.mechanism, r0);
   State start{};
   start.r_world = r0;
-  const Vec3 command = kind == ActuatorModel::servo ? unloaded.length * 1.001 : unloaded.length;
+  const Vec3 command = kind == ActuatorKind::servo ? unloaded.length * 1.001 : unloaded.length;
   Simulator sim(model, start, CommandSchedule::constant(command));
   ASSERT_TRUE(sim.advance_to(30.0).ok());
   const Sample s = sim.sample();
   EXPECT_LT(s.v_world.norm(), 1e-6);
   // The rigid actuators hold the command; the servo sits at l = l_cmd - f / k_a.
-  const Vec3 lengths = kind == ActuatorModel::rigid ? command : s.length;
-  if (kind == ActuatorModel::servo) {
+  const Vec3 lengths = kind == ActuatorKind::rigid ? command : s.length;
+  if (kind == ActuatorKind::servo) {
     EXPECT_LT((command - s.length - s.force / model.actuator.servo.k_a).cwiseAbs().maxCoeff(), 1e-9);
   }
   const Wrench load{Vec3(0.0, 0.0, -model.total_mass() * model.gravity_acceleration), Vec3::Zero()};
@@ -110,8 +110,8 @@ void expect_settles_at_forward_statics(ActuatorModel kind) {
   EXPECT_GT((s.r_world - r0).norm(), 1e-3);
 }
 
-TEST(Statics, RigidWithGravitySettlesAtLoadedForwardStatics) { expect_settles_at_forward_statics(ActuatorModel::rigid); }
-TEST(Statics, ServoWithGravitySettlesAtLoadedForwardStatics) { expect_settles_at_forward_statics(ActuatorModel::servo); }
+TEST(Statics, RigidWithGravitySettlesAtLoadedForwardStatics) { expect_settles_at_forward_statics(ActuatorKind::rigid); }
+TEST(Statics, ServoWithGravitySettlesAtLoadedForwardStatics) { expect_settles_at_forward_statics(ActuatorKind::servo); }
 
 TEST(CableTensions, UnloadedTranslationCarriesKDInEveryCable) {
   Model model{};
@@ -127,7 +127,7 @@ TEST(CableTensions, UnloadedTranslationCarriesKDInEveryCable) {
 TEST(CableTensions, SlackEventIsFoundWhereTheTensionCrossesZero) {
   // A strong lateral push makes a cable go slack (PHYSICS.md §4: about 90-135 N).
   Model model{};
-  model.actuator.model = ActuatorModel::servo;
+  model.actuator.kind = ActuatorKind::servo;
   model.pushes.push_back(TimedWrench{Wrench{Vec3(400.0, 0.0, 0.0), Vec3::Zero()}, 0.1, 0.6});
   Vec3 force;
   const State start = equilibrium_state(model, Vec3(0.0, 0.0, 0.4), &force);

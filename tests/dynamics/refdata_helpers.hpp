@@ -40,7 +40,7 @@ inline State state_from(const nlohmann::json& j) {
 }
 
 /// The model of a refdata "params" block (d, D, k, m, c, Ib, gravity, and ka/ca for the servo).
-inline Model model_from(const nlohmann::json& params, ActuatorModel kind) {
+inline Model model_from(const nlohmann::json& params, ActuatorKind kind) {
   Model m{};
   m.mechanism.d = params.at("d").get<double>();
   m.mechanism.D = params.at("D").get<double>();
@@ -49,8 +49,8 @@ inline Model model_from(const nlohmann::json& params, ActuatorModel kind) {
   m.mechanism.platform.mass = params.at("m").get<double>();
   m.mechanism.platform.inertia_body = mat3(params.at("Ib"));
   m.gravity = params.at("gravity").get<bool>();
-  m.actuator.model = kind;
-  if (kind == ActuatorModel::servo) {
+  m.actuator.kind = kind;
+  if (kind == ActuatorKind::servo) {
     m.actuator.servo.k_a = params.at("ka").get<double>();
     m.actuator.servo.c_a = params.at("ca").get<double>();
   }

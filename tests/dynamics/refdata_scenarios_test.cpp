@@ -36,7 +36,7 @@ struct Case {
 Case build_case(const nlohmann::json& sc) {
   const std::string name = sc.at("name");
   const bool servo = sc.at("model").get<std::string>().rfind("servo", 0) == 0;
-  Case c{testing::model_from(sc.at("params"), servo ? ActuatorModel::servo : ActuatorModel::rigid), {}};
+  Case c{testing::model_from(sc.at("params"), servo ? ActuatorKind::servo : ActuatorKind::rigid), {}};
   c.model.integrator.relative_tolerance = 1e-13;
   c.model.integrator.absolute_tolerance_position = 1e-15;
   c.model.integrator.absolute_tolerance_velocity = 1e-13;

@@ -64,11 +64,11 @@ class DenseFeedForward {
 inline feedforward::FeedForwardModel feedforward_model(Rig rig) {
   feedforward::FeedForwardModel model = feedforward::paper_servo_model();
   if (rig == Rig::hydraulic) {
-    model.actuator = feedforward::ActuatorKind::hydraulic;
+    model.actuator.kind = ActuatorKind::hydraulic;
     // The twin's and the emulator's valve (tt::dynamics' default): eq. 31 needs up to 1.56 m/s.
-    model.hydraulic.no_load_speed = 3.0;
-    model.hydraulic.feedforward_gain = 1.0 / 3.0;
-    model.hydraulic.friction_reversal_speed = 0.0;
+    model.actuator.hydraulic.no_load_speed = 3.0;
+    model.actuator.hydraulic.feedforward_gain = 1.0 / 3.0;
+    model.friction_reversal_speed = 0.0;
   }
   return model;
 }
@@ -76,29 +76,7 @@ inline feedforward::FeedForwardModel feedforward_model(Rig rig) {
 inline dynamics::Model plant_model(Rig rig, const feedforward::FeedForwardModel& ff) {
   dynamics::Model twin;
   twin.mechanism = ff.mechanism;
-  if (rig == Rig::hydraulic) {
-    twin.actuator.model = dynamics::ActuatorModel::hydraulic;
-    dynamics::HydraulicParams& h = twin.actuator.hydraulic;
-    const feedforward::HydraulicAxis& a = ff.hydraulic;
-    h.bore_diameter = a.bore_diameter;
-    h.rod_diameter = a.rod_diameter;
-    h.dead_volume = a.dead_volume;
-    h.bulk_modulus = a.bulk_modulus;
-    h.supply_pressure = a.supply_pressure;
-    h.tank_pressure = a.tank_pressure;
-    h.no_load_speed = a.no_load_speed;
-    h.spool_time_constant = a.spool_time_constant;
-    h.position_gain = a.position_gain;
-    h.feedforward_gain = a.feedforward_gain;
-    h.viscous_friction = a.viscous_friction;
-    h.coulomb_friction = a.coulomb_friction;
-    h.coulomb_speed = a.coulomb_speed;
-    h.pressure_smoothing = a.pressure_smoothing;
-  } else {
-    twin.actuator.model = dynamics::ActuatorModel::servo;
-    twin.actuator.servo.k_a = ff.actuator_stiffness;
-    twin.actuator.servo.c_a = ff.actuator_damping;
-  }
+  twin.actuator = ff.actuator;  // the plant the feed-forward inverts
   return twin;
 }
 

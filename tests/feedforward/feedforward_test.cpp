@@ -128,8 +128,8 @@ TEST(NewtonEuler, QuaternionRateIsBodyFrameAngularVelocity) {
 TEST(ClosedForm, ZeroAccelerationWithoutDampingReducesToEq30) {
   FeedForwardModel model = paper_servo_model();
   model.mechanism.spring_damping = 0.0;
-  const double ka = model.actuator_stiffness;
-  const double ca = model.actuator_damping;
+  const double ka = model.actuator.servo.k_a;
+  const double ca = model.actuator.servo.c_a;
   const tt::test::PlantParams g;
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> xy(-0.15, 0.15), z(0.3, 0.8), vel(-1.0, 1.0);
@@ -226,7 +226,7 @@ TEST(Rates, LengthForceAndCommandRatesMatchFiniteDifferences) {
 
 TEST(Rates, RigidActuatorsAreCommandedTheirLengths) {
   FeedForwardModel model = paper_servo_model();
-  model.actuator = ActuatorKind::rigid;
+  model.actuator.kind = ActuatorKind::rigid;
   const CentroidPath path = paper_eq32_path();
   const OrientationState s = advance_along(model, OrientationState{}, path, 0.3);
   const Evaluation e = evaluate(model, s, path(s.time));
@@ -234,9 +234,12 @@ TEST(Rates, RigidActuatorsAreCommandedTheirLengths) {
   EXPECT_EQ(e.length_commanded_rate, e.length_rate);
 }
 
+// The reference valve of PHYSICS.md §5 (1.5 m/s no-load speed, K_ff its inverse), which these checks use.
 FeedForwardModel hydraulic_model() {
   FeedForwardModel model = paper_servo_model();
-  model.actuator = ActuatorKind::hydraulic;
+  model.actuator.kind = ActuatorKind::hydraulic;
+  model.actuator.hydraulic.no_load_speed = 1.5;
+  model.actuator.hydraulic.feedforward_gain = 1.0 / 1.5;
   return model;
 }
 
@@ -245,7 +248,7 @@ FeedForwardModel hydraulic_model() {
 // dp/dt differenced along the motion; and they stay between tank and supply pressure.
 TEST(HydraulicFeedForward, ChamberPressuresObeyTheValveAndChamberEquations) {
   const FeedForwardModel model = hydraulic_model();
-  const HydraulicAxis& h = model.hydraulic;
+  const HydraulicParams& h = model.actuator.hydraulic;
   const ActuatorLimits& lim = model.mechanism.actuator;
   const double a_a = std::numbers::pi / 4.0 * h.bore_diameter * h.bore_diameter;
   const double a_b = a_a - std::numbers::pi / 4.0 * h.rod_diameter * h.rod_diameter;
@@ -285,7 +288,7 @@ TEST(HydraulicFeedForward, ChamberPressuresObeyTheValveAndChamberEquations) {
       // p_A carries the force: p_A A_A - p_B A_B = f + friction.
       const double friction = h.viscous_friction * e1.length_rate[j] +
                               h.coulomb_friction * std::tanh(e1.length_rate[j] /
-                                                             std::max(h.coulomb_speed, h.friction_reversal_speed));
+                                                             std::max(h.coulomb_speed, model.friction_reversal_speed));
       EXPECT_NEAR(p_a * a_a - p_b * a_b - friction, e1.force[j], 1e-9 * p_a * a_a);
       ++checked;
     }
@@ -298,7 +301,7 @@ TEST(HydraulicFeedForward, ChamberPressuresObeyTheValveAndChamberEquations) {
 // differenced along the integrated motion; and the position loop then asks for exactly that command.
 TEST(HydraulicFeedForward, SpoolCommandLeadsTheSpoolByItsTimeConstant) {
   const FeedForwardModel model = hydraulic_model();
-  const HydraulicAxis& h = model.hydraulic;
+  const HydraulicParams& h = model.actuator.hydraulic;
   const CentroidPath path = paper_eq32_path();
   constexpr double dt = 1e-4;
   const OrientationState s0 = advance_along(model, consistent_hydraulics(model, OrientationState{}, path(0.0)),
@@ -418,25 +421,25 @@ TEST(Validate, RejectsModelsThatCannotBeRun) {
   no_inertia.mechanism.platform.inertia_body = Mat3::Zero();
   EXPECT_THROW(validate(no_inertia), std::invalid_argument);
   FeedForwardModel soft = paper_servo_model();
-  soft.actuator_stiffness = 0.0;
+  soft.actuator.servo.k_a = 0.0;
   EXPECT_THROW(validate(soft), std::invalid_argument);
   FeedForwardModel rigid = soft;
-  rigid.actuator = ActuatorKind::rigid;  // k_a is not used by rigid actuators
+  rigid.actuator.kind = ActuatorKind::rigid;  // k_a is not used by rigid actuators
   EXPECT_NO_THROW(validate(rigid));
   FeedForwardModel heavy = paper_servo_model();
   heavy.payload_mass = -1.0;
   EXPECT_THROW(validate(heavy), std::invalid_argument);
   FeedForwardModel leaky = paper_servo_model();
-  leaky.actuator = ActuatorKind::hydraulic;
-  leaky.hydraulic.rod_diameter = leaky.hydraulic.bore_diameter;
+  leaky.actuator.kind = ActuatorKind::hydraulic;
+  leaky.actuator.hydraulic.rod_diameter = leaky.actuator.hydraulic.bore_diameter;
   EXPECT_THROW(validate(leaky), std::invalid_argument);
   FeedForwardModel no_supply = paper_servo_model();
-  no_supply.actuator = ActuatorKind::hydraulic;
-  no_supply.hydraulic.supply_pressure = no_supply.hydraulic.tank_pressure;
+  no_supply.actuator.kind = ActuatorKind::hydraulic;
+  no_supply.actuator.hydraulic.supply_pressure = no_supply.actuator.hydraulic.tank_pressure;
   EXPECT_THROW(validate(no_supply), std::invalid_argument);
   FeedForwardModel bad_reversal = paper_servo_model();
-  bad_reversal.actuator = ActuatorKind::hydraulic;
-  bad_reversal.hydraulic.friction_reversal_speed = -0.01;
+  bad_reversal.actuator.kind = ActuatorKind::hydraulic;
+  bad_reversal.friction_reversal_speed = -0.01;
   EXPECT_THROW(validate(bad_reversal), std::invalid_argument);
   FeedForwardModel nan_load = paper_servo_model();
   nan_load.external_load.moment.z() = std::nan("");

@@ -451,7 +451,9 @@ TEST(SetpointIk, SaturatedHydraulicValveIsAcceptedAndNoted) {
   // Eq. 31 at 1 Hz needs ~1.56 m/s of actuator speed, beyond the reference valve's 1.5 m/s: the command is
   // within the rig's limits (speed_max 2 m/s), so it is sent, with the saturation reported.
   FeedForwardModel model = paper_servo_model();
-  model.actuator = ActuatorKind::hydraulic;
+  model.actuator.kind = ActuatorKind::hydraulic;
+  model.actuator.hydraulic.no_load_speed = 1.5;
+  model.actuator.hydraulic.feedforward_gain = 1.0 / 1.5;
   SetpointIk ik{model};
   const CentroidPath path = paper_eq31_path(1.0);
   bool saw_saturation = false;
@@ -476,7 +478,7 @@ TEST(SetpointIk, ModeNamesAndBadOptions) {
   EXPECT_THROW((void)parse_ik_mode("static"), std::invalid_argument);
   EXPECT_THROW((SetpointIk{paper_servo_model(), {.max_gap = 0.0}}), std::invalid_argument);
   FeedForwardModel bad = paper_servo_model();
-  bad.actuator_stiffness = -1.0;
+  bad.actuator.servo.k_a = -1.0;
   EXPECT_THROW((SetpointIk{bad}), std::invalid_argument);
 }
 

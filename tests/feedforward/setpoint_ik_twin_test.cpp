@@ -34,26 +34,10 @@ struct Models {
 
 Models hydraulic(double no_load_speed) {
   Models m;
-  m.twin.actuator.model = dynamics::ActuatorModel::hydraulic;
+  m.twin.actuator.kind = ActuatorKind::hydraulic;
   m.twin.actuator.hydraulic.no_load_speed = no_load_speed;
   m.ff = paper_servo_model();
-  m.ff.actuator = ActuatorKind::hydraulic;
-  const dynamics::HydraulicParams& h = m.twin.actuator.hydraulic;
-  HydraulicAxis& a = m.ff.hydraulic;
-  a.bore_diameter = h.bore_diameter;
-  a.rod_diameter = h.rod_diameter;
-  a.dead_volume = h.dead_volume;
-  a.bulk_modulus = h.bulk_modulus;
-  a.supply_pressure = h.supply_pressure;
-  a.tank_pressure = h.tank_pressure;
-  a.no_load_speed = h.no_load_speed;
-  a.spool_time_constant = h.spool_time_constant;
-  a.position_gain = h.position_gain;
-  a.feedforward_gain = h.feedforward_gain;
-  a.viscous_friction = h.viscous_friction;
-  a.coulomb_friction = h.coulomb_friction;
-  a.coulomb_speed = h.coulomb_speed;
-  a.pressure_smoothing = h.pressure_smoothing;
+  m.ff.actuator = m.twin.actuator;
   return m;
 }
 
@@ -90,10 +74,9 @@ GoalErrors two_goals(const Models& m) {
 
 Models servo() {
   Models m;
-  m.twin.actuator.model = dynamics::ActuatorModel::servo;
+  m.twin.actuator.kind = ActuatorKind::servo;
   m.ff = paper_servo_model();
-  m.ff.actuator_stiffness = m.twin.actuator.servo.k_a;
-  m.ff.actuator_damping = m.twin.actuator.servo.c_a;
+  m.ff.actuator = m.twin.actuator;
   return m;
 }
 
@@ -164,11 +147,11 @@ Eq31Run planners_eq31(const Models& m, bool with_twin) {
 // reversal the plant's Coulomb friction flips within ~0.1 ms. Inverted exactly, that spike of force rate, far
 // inside one 2 ms setpoint, was aliased into a step of the command offset l_cmd - l (about 1 mm), the oil column
 // rang (+-90 N) and the computed tension touched zero. The feed-forward spreads the reversal
-// (HydraulicAxis::friction_reversal_speed); the exact inversion is kept as the counter-check that the step is
+// (FeedForwardModel::friction_reversal_speed); the exact inversion is kept as the counter-check that the step is
 // what this test catches.
 TEST(SetpointIkOnCvodeTwin, CommandOffsetDoesNotStepAtHydraulicFrictionReversals) {
   Models exact = hydraulic(3.0);
-  exact.ff.hydraulic.friction_reversal_speed = 0.0;
+  exact.ff.friction_reversal_speed = 0.0;
   const Eq31Run stepped = planners_eq31(exact, false);
   const Eq31Run smooth = planners_eq31(hydraulic(3.0), false);
   std::printf("max step of l_cmd - l per 2 ms: exact friction %.3g m, spread reversal %.3g m\n",

@@ -59,29 +59,7 @@ double track_with_cvode_twin(const CentroidPath& path, const FeedForwardModel& f
 
   dynamics::Model twin;
   twin.mechanism = ff_model.mechanism;
-  if (ff_model.actuator == ActuatorKind::hydraulic) {
-    twin.actuator.model = dynamics::ActuatorModel::hydraulic;
-    dynamics::HydraulicParams& h = twin.actuator.hydraulic;
-    const HydraulicAxis& a = ff_model.hydraulic;
-    h.bore_diameter = a.bore_diameter;
-    h.rod_diameter = a.rod_diameter;
-    h.dead_volume = a.dead_volume;
-    h.bulk_modulus = a.bulk_modulus;
-    h.supply_pressure = a.supply_pressure;
-    h.tank_pressure = a.tank_pressure;
-    h.no_load_speed = a.no_load_speed;
-    h.spool_time_constant = a.spool_time_constant;
-    h.position_gain = a.position_gain;
-    h.feedforward_gain = a.feedforward_gain;
-    h.viscous_friction = a.viscous_friction;
-    h.coulomb_friction = a.coulomb_friction;
-    h.coulomb_speed = a.coulomb_speed;
-    h.pressure_smoothing = a.pressure_smoothing;
-  } else {
-    twin.actuator.model = dynamics::ActuatorModel::servo;
-    twin.actuator.servo.k_a = ff_model.actuator_stiffness;
-    twin.actuator.servo.c_a = ff_model.actuator_damping;
-  }
+  twin.actuator = ff_model.actuator;  // the plant the feed-forward inverts
   twin.integrator.relative_tolerance = 1e-11;
   twin.integrator.absolute_tolerance_position = 1e-13;
   twin.integrator.absolute_tolerance_velocity = 1e-11;
@@ -121,10 +99,13 @@ double track_with_cvode_twin(const CentroidPath& path) { return track_with_cvode
 
 FeedForwardModel hydraulic_model(double no_load_speed = 1.5) {
   FeedForwardModel model = paper_servo_model();
-  model.actuator = ActuatorKind::hydraulic;
-  model.hydraulic.no_load_speed = no_load_speed;
+  model.actuator.kind = ActuatorKind::hydraulic;
+  model.actuator.hydraulic.no_load_speed = no_load_speed;
+  // K_ff of the reference 1.5 m/s valve (PHYSICS.md §5) whatever the valve: the figures of
+  // twin/feedforward/README.md are measured so.
+  model.actuator.hydraulic.feedforward_gain = 1.0 / 1.5;
   // Commands evaluated continuously: the plant's own friction reversal is invertible exactly.
-  model.hydraulic.friction_reversal_speed = 0.0;
+  model.friction_reversal_speed = 0.0;
   return model;
 }
 

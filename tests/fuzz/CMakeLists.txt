@@ -32,9 +32,9 @@ function(tt_sanitized_library name)
 endfunction()
 
 tt_sanitized_library(san_core
-  ${src}/twin/core/src/mechanism.cpp ${src}/twin/core/src/mechanism_file.cpp ${src}/twin/core/src/kinematics.cpp
-  ${src}/twin/core/src/statics.cpp ${src}/twin/core/src/limits.cpp ${src}/twin/core/src/workspace.cpp
-  ${src}/twin/core/src/trajectory.cpp)
+  ${src}/twin/core/src/actuator.cpp ${src}/twin/core/src/mechanism.cpp ${src}/twin/core/src/mechanism_file.cpp
+  ${src}/twin/core/src/kinematics.cpp ${src}/twin/core/src/statics.cpp ${src}/twin/core/src/limits.cpp
+  ${src}/twin/core/src/workspace.cpp ${src}/twin/core/src/trajectory.cpp)
 target_include_directories(san_core PUBLIC ${src}/twin/core/include)
 target_link_libraries(san_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 

@@ -3,7 +3,7 @@
 set(TT_LOCAL_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml")
 
 add_executable(tt_ik_process_test ik_process_test.cpp)
-target_link_libraries(tt_ik_process_test PRIVATE tt::dds tt::convert tt::feedforward tt::test_support GTest::gtest_main)
+target_link_libraries(tt_ik_process_test PRIVATE tt::dds tt::convert_dynamics tt::convert_feedforward tt::convert_planning tt::feedforward tt::test_support GTest::gtest_main)
 target_compile_definitions(tt_ik_process_test PRIVATE
   "TT_LOCAL_PROFILE=\"${TT_LOCAL_PROFILE}\""
   "TT_IK_EXECUTABLE=\"$<TARGET_FILE:tt-ik>\"")

@@ -1,7 +1,7 @@
 # tt-planner as a real process (label dds, domains 171..175, 178): its gate on the IK service. The test plays the rig
 # (RigDescription, RigState) and, in some tests, tt-ik's Health; the others run the real tt-ik.
 add_executable(tt_planner_process_test planner_process_test.cpp)
-target_link_libraries(tt_planner_process_test PRIVATE tt::dds tt::convert tt::test_support GTest::gtest_main)
+target_link_libraries(tt_planner_process_test PRIVATE tt::dds tt::convert_dynamics tt::test_support GTest::gtest_main)
 target_compile_definitions(tt_planner_process_test PRIVATE
   "TT_LOCAL_PROFILE=\"${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml\""
   "TT_PLANNER=\"$<TARGET_FILE:tt-planner>\""

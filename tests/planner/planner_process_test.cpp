@@ -20,7 +20,7 @@
 #include <sys/wait.h>
 
 #include "child_process.hpp"
-#include "tt/convert/rig_description.hpp"
+#include "tt/convert/dynamics_model.hpp"
 #include "tt/dds/clock.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"

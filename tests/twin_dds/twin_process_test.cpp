@@ -189,9 +189,9 @@ struct Agreement {
   double tension;   ///< [N]
 };
 
-void lockstep_equals_offline(int domain, tt::dynamics::ActuatorModel actuator, const Agreement& tol) {
+void lockstep_equals_offline(int domain, tt::ActuatorKind actuator, const Agreement& tol) {
   tt::dynamics::Model model = default_model();
-  model.actuator.model = actuator;
+  model.actuator.kind = actuator;
   const StartUp start = start_up(model);
   // A 2 ms command stream like tt-ik's: from the start-up hold to the lengths of another centroid and back
   // out to a third, each command's rate the slope to the next, so that its first-order hold is the piecewise
@@ -211,7 +211,7 @@ void lockstep_equals_offline(int domain, tt::dynamics::ActuatorModel actuator, c
     l_knot.push_back(length_at(t_knot.back()));
   }
 
-  TwinUnderTest twin(domain, {"--actuator", tt::dynamics::to_string(actuator)});
+  TwinUnderTest twin(domain, {"--actuator", tt::to_string(actuator)});
   ASSERT_TRUE(twin.connected()) << twin.child().output();
   twin.control(tt::RIG_REQUEST_ENABLE);
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ENABLED)) << twin.child().output();
@@ -259,7 +259,7 @@ void lockstep_equals_offline(int domain, tt::dynamics::ActuatorModel actuator, c
   EXPECT_LT(worst_l, tol.position);
   EXPECT_LT(worst_v, tol.velocity);
   EXPECT_LT(worst_tension, tol.tension);
-  std::printf("%s: max deviation from the schedule run %.2e m, %.2e m/s, %.2e N\n", tt::dynamics::to_string(actuator).c_str(),
+  std::printf("%s: max deviation from the schedule run %.2e m, %.2e m/s, %.2e N\n", tt::to_string(actuator).c_str(),
               std::max(worst_r, worst_l), worst_v, worst_tension);
   // The motion was real: the centroid moved by centimetres.
   const std::optional<tt::TwinTruth> last = twin.truth_at(t_knot.back());
@@ -271,12 +271,12 @@ TEST(TwinProcess, LockstepServoStatesEqualAnOfflineRunOfTheSameCommands) {
   // The integrator's default tolerances (rtol 1e-7, atol 1e-10 m) over this 0.65 s run give global errors of
   // a few 1e-10 m (measured 6e-10 m, 6e-8 m/s, 6e-5 N); the bounds leave a factor of 10 or more. The tensions
   // (~50 N) carry k_a = 1e5 N/m times the length error through the actuator forces.
-  lockstep_equals_offline(70, tt::dynamics::ActuatorModel::servo, {1e-8, 1e-6, 1e-2});
+  lockstep_equals_offline(70, tt::ActuatorKind::servo, {1e-8, 1e-6, 1e-2});
 }
 
 TEST(TwinProcess, LockstepHydraulicStatesEqualAnOfflineRunOfTheSameCommands) {
   // Measured 8e-10 m, 4e-8 m/s, 4e-4 N (the oil column, ~1e6 N/m per cylinder, in the forces).
-  lockstep_equals_offline(76, tt::dynamics::ActuatorModel::hydraulic, {1e-8, 1e-6, 1e-2});
+  lockstep_equals_offline(76, tt::ActuatorKind::hydraulic, {1e-8, 1e-6, 1e-2});
 }
 
 // --- (b) command timeout ------------------------------------------------------------------------------------

@@ -33,7 +33,7 @@ int run_offline(const OfflineOptions& options) {
     spdlog::error("{}: {}", options.scenario.string(), e.what());
     return 2;
   }
-  spdlog::info("offline: {} actuators, {} s, output every {} s", dynamics::to_string(scenario.model.actuator.model),
+  spdlog::info("offline: {} actuators, {} s, output every {} s", tt::to_string(scenario.model.actuator.kind),
                scenario.duration, scenario.output_every);
 
   // Output times are k * output_every (not accumulated sums), plus the end time.

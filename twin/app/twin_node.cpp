@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "tt/cli/args.hpp"
+#include "tt/convert/dynamics_model.hpp"
 #include "tt/convert/pose_estimate.hpp"
-#include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/mechanism_file.hpp"
 #include "tt/dds/node.hpp"
@@ -81,12 +81,12 @@ TwinOptions parse_options(cli::Args& args) {
   const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
   const std::string mechanism = args.string("--mechanism", env_mechanism ? env_mechanism : "");
   o.model.mechanism = mechanism.empty() ? paper_mechanism() : load_mechanism(mechanism);
-  o.model.actuator.model = dynamics::actuator_model_from_string(args.string("--actuator", "servo"));
+  o.model.actuator.kind = actuator_kind_from_string(args.string("--actuator", "servo"));
   o.model.gravity = args.flag("--gravity");
   o.model.payload_mass = args.number("--payload", 0.0);
   o.model.actuator.servo.k_a = args.positive("--servo-stiffness", o.model.actuator.servo.k_a);
   o.model.actuator.servo.c_a = args.number("--servo-damping", o.model.actuator.servo.c_a);
-  dynamics::HydraulicParams& h = o.model.actuator.hydraulic;
+  HydraulicParams& h = o.model.actuator.hydraulic;
   h.no_load_speed = args.positive("--no-load-speed", h.no_load_speed);
   h.supply_pressure = args.positive("--supply-pressure", h.supply_pressure);
   h.position_gain = args.positive("--position-gain", h.position_gain);
@@ -151,7 +151,7 @@ class TwinNode {
     }
     node_.loop().every(std::chrono::milliseconds(10), [this] { on_watchdog(); });
     publish_state();
-    node_.log().info("{} twin at r = [{}, {}, {}] in {} time, {}; command timeout {} s", dynamics::to_string(options_.model.actuator.model),
+    node_.log().info("{} twin at r = [{}, {}, {}] in {} time, {}; command timeout {} s", tt::to_string(options_.model.actuator.kind),
                      options_.start.x(), options_.start.y(), options_.start.z(), dds::to_string(node_.clock().base()),
                      lifecycle_.enabled() ? "enabled" : "disabled (ttctl rig enable)", options_.command_timeout);
   }
@@ -402,9 +402,9 @@ class TwinNode {
       std::normal_distribution<double> noise_l(0.0, options_.noise_length);
       for (int i = 0; i < 3; ++i) length[i] += noise_l(noise_);
     }
-    if (options_.model.actuator.model == dynamics::ActuatorModel::hydraulic) {
+    if (options_.model.actuator.kind == ActuatorKind::hydraulic) {
       // What a pressure-based load cell reports: the chamber forces, without the friction it cannot see.
-      const dynamics::HydraulicParams& h = options_.model.actuator.hydraulic;
+      const HydraulicParams& h = options_.model.actuator.hydraulic;
       force = s.pressure_a * h.area_a() - s.pressure_b * h.area_b();
     }
     if (options_.noise_force > 0) {

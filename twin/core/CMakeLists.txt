@@ -1,6 +1,8 @@
-# tt_core: the mechanism model, closed-form kinematics, loaded statics, the limit checks and the workspace check.
+# tt_core: the mechanism and actuator models, closed-form kinematics, loaded statics, the limit checks and the
+# workspace check.
 # Eigen only in its interface; nlohmann_json is a private detail of the mechanism-file loader.
 add_library(tt_core
+  src/actuator.cpp
   src/mechanism.cpp
   src/mechanism_file.cpp
   src/kinematics.cpp

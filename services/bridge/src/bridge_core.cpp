@@ -249,7 +249,7 @@ std::optional<double> BridgeCore::force_mismatch(const Measurement& m, const Tar
   const bool rest = !moving && config_.force_mismatch_max > 0 && at_rest && pose_valid &&
                     !(lifecycle_.enabled() && target.from_command);
   if (moving) {
-    const dynamics::HydraulicParams& h = config_.hydraulic;
+    const HydraulicParams& h = config_.hydraulic;
     Vec3 platform_force;
     for (int i = 0; i < 3; ++i)
       platform_force[i] = m.force[i] - h.viscous_friction * m.velocity[i] -

@@ -20,7 +20,7 @@
 #include "watches.hpp"
 
 #include "tt/core/statics.hpp"
-#include "tt/dynamics/model.hpp"
+#include "tt/core/actuator.hpp"
 #include "tt/estimation/pose_estimator.hpp"
 #include "tt/modbus_map/register_map.hpp"
 #include "tt/msgs/ActuatorCommand.h"
@@ -39,7 +39,7 @@ inline constexpr const char* kRejectedPrefix = "register value rejected: ";
 
 struct BridgeConfig {
   Mechanism mechanism{paper_mechanism()};
-  dynamics::HydraulicParams hydraulic{};  ///< the cylinders (force from chamber pressures)
+  HydraulicParams hydraulic{};            ///< the cylinders (force from chamber pressures)
   double payload_mass{0.0};               ///< at the centroid [kg], for the pose estimate
   bool gravity{false};
   double gravity_acceleration{9.81};

@@ -29,15 +29,14 @@ const char* request_name(tt::RigRequest r) {
   return "?";
 }
 
-dynamics::Model described_model(const BridgeConfig& c) {
-  dynamics::Model m;
-  m.mechanism = c.mechanism;
-  m.payload_mass = c.payload_mass;
-  m.gravity = c.gravity;
-  m.gravity_acceleration = c.gravity_acceleration;
-  m.actuator.model = dynamics::ActuatorModel::hydraulic;
-  m.actuator.hydraulic = c.hydraulic;
-  return m;
+tt::RigDescription describe(const BridgeConfig& c) {
+  ActuatorParams actuator;
+  actuator.kind = ActuatorKind::hydraulic;
+  actuator.hydraulic = c.hydraulic;
+  const convert::RigLoad load{.payload_mass = c.payload_mass,
+                              .gravity = c.gravity,
+                              .gravity_acceleration = c.gravity_acceleration};
+  return convert::describe_rig(c.mechanism, actuator, load, convert::Backend::hardware, "0.1.0", c.command_timeout);
 }
 
 }  // namespace
@@ -51,8 +50,7 @@ BridgeNode::BridgeNode(dds::Node& node, BridgeOptions options)
       control_(node.participant(), std::string(topics::kRigControl)),
       states_(node.participant(), std::string(topics::kRigState)),
       description_(node.participant(), std::string(topics::kRigDescription)) {
-  tt::RigDescription d = convert::describe_rig(described_model(options_.core), convert::Backend::hardware,
-                                               "0.1.0", options_.core.command_timeout);
+  tt::RigDescription d = describe(options_.core);
   d.header().stamp_ns(node_.clock().now_ns());
   description_.write(d);
   client_.set_misses_allowed(options_.misses_allowed);

@@ -29,22 +29,4 @@ void write_pose_estimate(const estimation::Estimate& e, tt::RigState& state) {
   state.angular_velocity_estimate_body(to_array(valid ? e.omega_body : Vec3::Zero()));
 }
 
-estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length, double noise_force) {
-  estimation::EstimatorModel m;
-  m.mechanism = model.mechanism;
-  m.payload_mass = model.payload_mass;
-  m.gravity = model.gravity;
-  m.gravity_acceleration = model.gravity_acceleration;
-  if (model.actuator.model == dynamics::ActuatorModel::hydraulic) {
-    const dynamics::HydraulicParams& h = model.actuator.hydraulic;
-    m.force_sensing.includes_cylinder_friction = true;
-    m.force_sensing.viscous_friction = h.viscous_friction;
-    m.force_sensing.coulomb_friction = h.coulomb_friction;
-    m.force_sensing.coulomb_speed = h.coulomb_speed;
-  }
-  if (noise_length > 0) m.noise.length = noise_length;
-  if (noise_force > 0) m.noise.force = noise_force;
-  return m;
-}
-
 }  // namespace tt::convert

@@ -6,28 +6,28 @@
 namespace tt::convert {
 namespace {
 
-tt::ActuatorModel to_msg(dynamics::ActuatorModel model) {
-  switch (model) {
-    case dynamics::ActuatorModel::rigid: return tt::ACTUATOR_MODEL_RIGID;
-    case dynamics::ActuatorModel::servo: return tt::ACTUATOR_MODEL_SERVO;
-    case dynamics::ActuatorModel::hydraulic: return tt::ACTUATOR_MODEL_HYDRAULIC;
+tt::ActuatorModel to_msg(ActuatorKind kind) {
+  switch (kind) {
+    case ActuatorKind::rigid: return tt::ACTUATOR_MODEL_RIGID;
+    case ActuatorKind::servo: return tt::ACTUATOR_MODEL_SERVO;
+    case ActuatorKind::hydraulic: return tt::ACTUATOR_MODEL_HYDRAULIC;
   }
   throw std::invalid_argument("unknown actuator model");
 }
 
-dynamics::ActuatorModel from_msg(tt::ActuatorModel model) {
+ActuatorKind from_msg(tt::ActuatorModel model) {
   switch (model) {
-    case tt::ACTUATOR_MODEL_RIGID: return dynamics::ActuatorModel::rigid;
-    case tt::ACTUATOR_MODEL_SERVO: return dynamics::ActuatorModel::servo;
-    case tt::ACTUATOR_MODEL_HYDRAULIC: return dynamics::ActuatorModel::hydraulic;
+    case tt::ACTUATOR_MODEL_RIGID: return ActuatorKind::rigid;
+    case tt::ACTUATOR_MODEL_SERVO: return ActuatorKind::servo;
+    case tt::ACTUATOR_MODEL_HYDRAULIC: return ActuatorKind::hydraulic;
   }
   throw std::invalid_argument("RigDescription.actuator_model: unknown value " + std::to_string(static_cast<int>(model)));
 }
 
-// dynamics::HydraulicParams and feedforward::HydraulicAxis describe the same cylinder with the same member
-// names. The message carries the valve coefficient K_v, the models their no-load speed (K_v is linear in it);
-// coulomb_speed and pressure_smoothing are not on the wire and keep the models' defaults.
-template <class Cylinder> Cylinder cylinder_from(const tt::HydraulicParameters& p, Cylinder h) {
+// The message carries the valve coefficient K_v, the model its no-load speed (K_v is linear in it);
+// coulomb_speed, pressure_smoothing and the end stops are not on the wire and keep their defaults.
+HydraulicParams cylinder_from(const tt::HydraulicParameters& p) {
+  HydraulicParams h;
   h.bore_diameter = p.bore_diameter();
   h.rod_diameter = p.rod_diameter();
   h.dead_volume = p.dead_volume();
@@ -39,7 +39,7 @@ template <class Cylinder> Cylinder cylinder_from(const tt::HydraulicParameters& 
   h.feedforward_gain = p.feedforward_gain();
   h.viscous_friction = p.viscous_friction();
   h.coulomb_friction = p.coulomb_friction();
-  Cylinder unit = h;
+  HydraulicParams unit = h;
   unit.no_load_speed = 1.0;
   const double k_v_per_speed = unit.valve_coefficient();
   if (!(std::isfinite(p.valve_gain()) && p.valve_gain() > 0.0 && std::isfinite(k_v_per_speed) && k_v_per_speed > 0.0))
@@ -50,9 +50,8 @@ template <class Cylinder> Cylinder cylinder_from(const tt::HydraulicParameters& 
 
 }  // namespace
 
-tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend, const std::string& version,
-                                double command_timeout) {
-  const Mechanism& m = model.mechanism;
+tt::RigDescription describe_rig(const Mechanism& m, const ActuatorParams& actuator, const RigLoad& load,
+                                Backend backend, const std::string& version, double command_timeout) {
   tt::RigDescription d;
   d.version(version);
   d.backend(backend == Backend::twin ? tt::BACKEND_TWIN : tt::BACKEND_HARDWARE);
@@ -74,14 +73,14 @@ tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend, c
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) inertia[static_cast<std::size_t>(3 * r + c)] = m.platform.inertia_body(r, c);
   d.platform_inertia_body(inertia);
-  d.payload_mass(model.payload_mass);
-  d.gravity_base({0.0, 0.0, model.gravity ? -model.gravity_acceleration : 0.0});
-  d.actuator_model(to_msg(model.actuator.model));
+  d.payload_mass(load.payload_mass);
+  d.gravity_base({0.0, 0.0, load.gravity ? -load.gravity_acceleration : 0.0});
+  d.actuator_model(to_msg(actuator.kind));
   tt::ServoParameters servo;
-  servo.stiffness(model.actuator.servo.k_a);
-  servo.damping(model.actuator.servo.c_a);
+  servo.stiffness(actuator.servo.k_a);
+  servo.damping(actuator.servo.c_a);
   d.servo(servo);
-  const dynamics::HydraulicParams& h = model.actuator.hydraulic;
+  const HydraulicParams& h = actuator.hydraulic;
   tt::HydraulicParameters hydraulic;
   hydraulic.bore_diameter(h.bore_diameter);
   hydraulic.rod_diameter(h.rod_diameter);
@@ -121,45 +120,22 @@ Mechanism mechanism_from(const tt::RigDescription& d) {
   return m;
 }
 
-dynamics::Model dynamics_model_from(const tt::RigDescription& d) {
-  dynamics::Model model;
-  model.mechanism = mechanism_from(d);
-  model.payload_mass = d.payload_mass();
-  model.gravity = d.gravity_base()[2] != 0.0;
-  model.gravity_acceleration = model.gravity ? -d.gravity_base()[2] : 9.81;
-  model.actuator.model = from_msg(d.actuator_model());
-  model.actuator.servo.k_a = d.servo().stiffness();
-  model.actuator.servo.c_a = d.servo().damping();
-  if (model.actuator.model == dynamics::ActuatorModel::hydraulic)
-    model.actuator.hydraulic = cylinder_from(d.hydraulic(), model.actuator.hydraulic);
-  dynamics::validate(model);
-  return model;
+ActuatorParams actuator_from(const tt::RigDescription& d) {
+  ActuatorParams a;
+  a.kind = from_msg(d.actuator_model());
+  a.servo.k_a = d.servo().stiffness();
+  a.servo.c_a = d.servo().damping();
+  if (a.kind == ActuatorKind::hydraulic) a.hydraulic = cylinder_from(d.hydraulic());
+  validate(a);
+  return a;
 }
 
-feedforward::FeedForwardModel feedforward_model_from(const tt::RigDescription& d, double payload_mass) {
-  feedforward::FeedForwardModel model;
-  model.mechanism = mechanism_from(d);
-  model.gravity = d.gravity_base()[2] != 0.0;
-  model.gravity_acceleration = model.gravity ? -d.gravity_base()[2] : 9.81;
-  model.payload_mass = d.payload_mass() + payload_mass;
-  (void)from_msg(d.actuator_model());  // refuses a value outside the enum, which the switch would skip
-  switch (d.actuator_model()) {
-    case tt::ACTUATOR_MODEL_SERVO:
-      model.actuator = feedforward::ActuatorKind::servo;
-      model.actuator_stiffness = d.servo().stiffness();
-      model.actuator_damping = d.servo().damping();
-      break;
-    case tt::ACTUATOR_MODEL_RIGID:
-      model.actuator = feedforward::ActuatorKind::rigid;
-      break;
-    case tt::ACTUATOR_MODEL_HYDRAULIC: {
-      model.actuator = feedforward::ActuatorKind::hydraulic;
-      model.hydraulic = cylinder_from(d.hydraulic(), model.hydraulic);
-      break;
-    }
-  }
-  feedforward::validate(model);
-  return model;
+RigLoad load_from(const tt::RigDescription& d) {
+  RigLoad load;
+  load.payload_mass = d.payload_mass();
+  load.gravity = d.gravity_base()[2] != 0.0;
+  load.gravity_acceleration = load.gravity ? -d.gravity_base()[2] : 9.81;
+  return load;
 }
 
 }  // namespace tt::convert

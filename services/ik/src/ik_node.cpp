@@ -3,7 +3,7 @@
 #include <exception>
 
 #include "tt/convert/goal.hpp"
-#include "tt/convert/rig_description.hpp"
+#include "tt/convert/feedforward_model.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/msgs/topics.hpp"
 

@@ -13,7 +13,7 @@ namespace mm = tt::modbus_map;
 namespace {
 
 dynamics::Simulator make_simulator(const ControllerOptions& o) {
-  if (o.model.actuator.model != dynamics::ActuatorModel::hydraulic)
+  if (o.model.actuator.kind != ActuatorKind::hydraulic)
     throw std::invalid_argument("tt-rig-emulator emulates a hydraulic servo controller: the model must be hydraulic");
   dynamics::validate(o.model);
   Vec3 force = Vec3::Zero();

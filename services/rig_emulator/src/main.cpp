@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       controller.model.mechanism = tt::load_mechanism(*file);
     else if (env_mechanism != nullptr && *env_mechanism != '\0')
       controller.model.mechanism = tt::load_mechanism(env_mechanism);
-    controller.model.actuator.model = tt::dynamics::ActuatorModel::hydraulic;
+    controller.model.actuator.kind = tt::ActuatorKind::hydraulic;
     controller.model.payload_mass = args.number("--payload", 0.0);
     if (controller.model.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
     controller.model.gravity = args.flag("--gravity");

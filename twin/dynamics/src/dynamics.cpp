@@ -139,15 +139,15 @@ Evaluation evaluate(const Model& model, const State& state, const CommandSample&
   }
 
   // Stage 3: actuator forces (servo, hydraulic); the rigid model's follow from the constraint in stage 4.
-  const ActuatorModel kind = model.actuator.model;
-  if (kind == ActuatorModel::servo) {
+  const ActuatorKind kind = model.actuator.kind;
+  if (kind == ActuatorKind::servo) {
     const ServoParams& s = model.actuator.servo;
     for (int i = 0; i < 3; ++i)
       e.actuator_force[i] = s.k_a * (command.length[i] - e.actuator_length[i]) - s.c_a * e.actuator_rate[i];
-  } else if (kind == ActuatorModel::hydraulic) {
+  } else if (kind == ActuatorKind::hydraulic) {
     hydraulic_actuators(model, state, command, e);
   }
-  if (kind != ActuatorModel::rigid) {
+  if (kind != ActuatorKind::rigid) {
     for (int i = 0; i < 3; ++i) {
       const Vec3 f = e.actuator_force[i] * e.actuator_direction[i];
       force_world += f;
@@ -159,7 +159,7 @@ Evaluation evaluate(const Model& model, const State& state, const CommandSample&
   const Mat3& A = e.A_world_platform;
   const Vec3& w = state.omega_body;
   const Vec3 torque_body = A.transpose() * moment_world - w.cross(inertia * w);
-  if (kind != ActuatorModel::rigid) {
+  if (kind != ActuatorKind::rigid) {
     e.v_dot_world = force_world / mass;
     e.omega_dot_body = inertia.inverse() * torque_body;  // 3x3: closed-form inverse, cheaper than a factorisation
     return e;
@@ -243,7 +243,7 @@ double mechanical_energy(const Model& model, const State& state, const CommandSa
   double energy = 0.5 * mass * state.v_world.squaredNorm() + 0.5 * state.omega_body.dot(inertia * state.omega_body);
   energy += 0.5 * model.mechanism.k * model.spring_stiffness_scale.dot(e.spring_length.cwiseAbs2());
   if (model.gravity) energy += mass * model.gravity_acceleration * state.r_world.z();
-  if (model.actuator.model == ActuatorModel::servo)
+  if (model.actuator.kind == ActuatorKind::servo)
     energy += 0.5 * model.actuator.servo.k_a * (command.length - e.actuator_length).squaredNorm();
   return energy;
 }
@@ -276,7 +276,7 @@ State equilibrium_state(const Model& model, const Vec3& r_world, Vec3* force) {
     state.q_world_platform = q;
     f = statics.loading.force;
   }
-  if (model.actuator.model == ActuatorModel::hydraulic) set_pressures_for_force(model, state, f);
+  if (model.actuator.kind == ActuatorKind::hydraulic) set_pressures_for_force(model, state, f);
   if (force != nullptr) *force = f;
   return state;
 }
@@ -284,12 +284,12 @@ State equilibrium_state(const Model& model, const Vec3& r_world, Vec3* force) {
 Vec3 holding_command(const Model& model, const State& state, const Vec3& force) {
   const Pose pose{state.r_world, state.q_world_platform.normalized().toRotationMatrix()};
   const Vec3 l = actuator_lengths(model.mechanism, pose);
-  if (model.actuator.model == ActuatorModel::servo) return l + force / model.actuator.servo.k_a;
+  if (model.actuator.kind == ActuatorKind::servo) return l + force / model.actuator.servo.k_a;
   return l;
 }
 
 State project_velocity(const Model& model, const State& state, const Vec3& rate) {
-  if (model.actuator.model != ActuatorModel::rigid) return state;
+  if (model.actuator.kind != ActuatorKind::rigid) return state;
   const Evaluation e = evaluate(model, state, CommandSample{});
   const Mat3& A = e.A_world_platform;
   Mat36 J;

@@ -109,24 +109,24 @@ void parse_actuator(const json& j, const std::string& path, ActuatorParams& a) {
   const auto model_it = j.find("model");
   if (model_it == j.end() || !model_it->is_string()) fail(path + ".model", "must be \"rigid\", \"servo\" or \"hydraulic\"");
   try {
-    a.model = actuator_model_from_string(model_it->get<std::string>());
+    a.kind = actuator_kind_from_string(model_it->get<std::string>());
   } catch (const std::invalid_argument&) {
     fail(path + ".model", quoted(model_it->get<std::string>()).append(" is not one of rigid, servo, hydraulic"));
   }
   auto num = [&](const char* key, double& out) {
     optional_member(j, key, path, [&](const json& v, const std::string& p) { out = number(v, p); });
   };
-  switch (a.model) {
-    case ActuatorModel::rigid:
+  switch (a.kind) {
+    case ActuatorKind::rigid:
       only_members(j, path, {"model", "baumgarte_beta"});
       num("baumgarte_beta", a.rigid.baumgarte_beta);
       break;
-    case ActuatorModel::servo:
+    case ActuatorKind::servo:
       only_members(j, path, {"model", "k_a", "c_a"});
       num("k_a", a.servo.k_a);
       num("c_a", a.servo.c_a);
       break;
-    case ActuatorModel::hydraulic: {
+    case ActuatorKind::hydraulic: {
       only_members(j, path,
                    {"model", "bore_diameter", "rod_diameter", "dead_volume", "bulk_modulus", "supply_pressure",
                     "tank_pressure", "no_load_speed", "spool_time_constant", "position_gain", "feedforward_gain",
@@ -208,7 +208,7 @@ State parse_initial(const json& j, const std::string& path, const Model& model) 
   });
   optional_member(j, "v", path, [&](const json& v, const std::string& p) { s.v_world = vec3(v, p); });
   optional_member(j, "omega_body", path, [&](const json& v, const std::string& p) { s.omega_body = vec3(v, p); });
-  if (model.actuator.model == ActuatorModel::hydraulic) {
+  if (model.actuator.kind == ActuatorKind::hydraulic) {
     // Default: the chambers carry the unloaded equilibrium force k l at the start lengths.
     const Pose pose{s.r_world, s.q_world_platform.toRotationMatrix()};
     set_pressures_for_force(model, s, model.mechanism.k * actuator_lengths(model.mechanism, pose));
@@ -346,7 +346,7 @@ std::string sample_to_json_line(const Model& model, const Sample& s) {
   j["l_cmd"] = arr(s.command.length);
   const double t_min = model.mechanism.cable_tension_min;
   j["slack"] = ordered::array({s.tension[0] <= t_min, s.tension[1] <= t_min, s.tension[2] <= t_min});
-  if (model.actuator.model == ActuatorModel::hydraulic) {
+  if (model.actuator.kind == ActuatorKind::hydraulic) {
     j["p_a"] = arr(s.pressure_a);
     j["p_b"] = arr(s.pressure_b);
   }

@@ -131,7 +131,7 @@ constexpr int rigid_body_size = 13;
 constexpr int hydraulic_size = 22;
 
 int state_size(const Model& model) {
-  return model.actuator.model == ActuatorModel::hydraulic ? hydraulic_size : rigid_body_size;
+  return model.actuator.kind == ActuatorKind::hydraulic ? hydraulic_size : rigid_body_size;
 }
 
 void pack(const State& s, double* y, int n) {
@@ -224,7 +224,7 @@ struct Simulator::Impl {
       for (int i = 19; i < 22; ++i) atol[i] = o.absolute_tolerance_spool;
     }
     piece_probe = state.t;
-    if (model.actuator.model == ActuatorModel::rigid)
+    if (model.actuator.kind == ActuatorKind::rigid)
       state = project_velocity(model, state, commands.at(state.t, next_probe(state.t)).rate);
   }
 
@@ -398,8 +398,8 @@ struct Simulator::Impl {
   // the rigid constraint, and the hydraulic valve's rate feed-forward K_ff. (The servo's force sees only the
   // length: a rate jump is a kink there, which the error control handles at no extra cost; measured.)
   [[nodiscard]] bool rate_enters_rhs() const {
-    return model.actuator.model == ActuatorModel::rigid ||
-           (model.actuator.model == ActuatorModel::hydraulic && model.actuator.hydraulic.feedforward_gain != 0.0);
+    return model.actuator.kind == ActuatorKind::rigid ||
+           (model.actuator.kind == ActuatorKind::hydraulic && model.actuator.hydraulic.feedforward_gain != 0.0);
   }
 
   AdvanceResult advance_to(double t_target) {
@@ -426,7 +426,7 @@ struct Simulator::Impl {
         const bool jump = !(before.length - after.length).isZero(1e-12) ||
                           (rate_enters_rhs() && !(before.rate - after.rate).isZero(1e-12));
         if (jump || edge_of_push(t_now)) needs_reinit = true;
-        if (model.actuator.model == ActuatorModel::rigid && needs_reinit)
+        if (model.actuator.kind == ActuatorKind::rigid && needs_reinit)
           state = project_velocity(model, state, after.rate);
       }
       if (needs_reinit || !initialised) {
@@ -495,7 +495,7 @@ struct Simulator::Impl {
     const CommandSample after = command_at(state.t);
     if (!(before.length - after.length).isZero(1e-12)) needs_reinit = true;
     if (rate_enters_rhs() && !(before.rate - after.rate).isZero(1e-12)) needs_reinit = true;
-    if (model.actuator.model == ActuatorModel::rigid && !(before.rate - after.rate).isZero(1e-12)) {
+    if (model.actuator.kind == ActuatorKind::rigid && !(before.rate - after.rate).isZero(1e-12)) {
       state = project_velocity(model, state, after.rate);
       needs_reinit = true;
     }
@@ -521,7 +521,7 @@ void Simulator::reset(const State& state) {
   impl_->state = state;
   impl_->state.q_world_platform.normalize();
   impl_->piece_probe = impl_->next_probe(state.t);
-  if (impl_->model.actuator.model == ActuatorModel::rigid)
+  if (impl_->model.actuator.kind == ActuatorKind::rigid)
     impl_->state = project_velocity(impl_->model, impl_->state, impl_->command_at(state.t).rate);
   impl_->needs_reinit = true;
 }

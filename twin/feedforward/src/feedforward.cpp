@@ -37,12 +37,12 @@ struct Kinematics {
   std::array<Vec3, 3> p_dot;       ///< node velocities [m/s]
 };
 
-/// Regularised orifice law sqrt(|dp|) sign(dp), identical to the twin's (HydraulicAxis::pressure_smoothing).
+/// Regularised orifice law sqrt(|dp|) sign(dp), identical to the twin's (HydraulicParams::pressure_smoothing).
 double orifice(double dp, double dp0) { return dp / std::sqrt(std::sqrt(dp * dp + dp0 * dp0)); }
 
 /// Chamber volumes at length l, kept positive past the stroke ends as the twin does [m^3].
 std::pair<double, double> chamber_volumes(const FeedForwardModel& model, double l) {
-  const HydraulicAxis& h = model.hydraulic;
+  const HydraulicParams& h = model.actuator.hydraulic;
   const ActuatorLimits& lim = model.mechanism.actuator;
   const double stroke = lim.length_max - lim.length_min;
   const double x = std::clamp(l - lim.length_min, -0.5 * h.dead_volume / h.area_a(),
@@ -51,27 +51,15 @@ std::pair<double, double> chamber_volumes(const FeedForwardModel& model, double 
 }
 
 /// Friction of the cylinder at rate l_dot, and its derivative with respect to l_dot.
-std::pair<double, double> friction(const HydraulicAxis& h, double l_dot) {
-  const double speed = std::max(h.coulomb_speed, h.friction_reversal_speed);
+std::pair<double, double> friction(const FeedForwardModel& model, double l_dot) {
+  const HydraulicParams& h = model.actuator.hydraulic;
+  const double speed = std::max(h.coulomb_speed, model.friction_reversal_speed);
   const double th = std::tanh(l_dot / speed);
   return {h.viscous_friction * l_dot + h.coulomb_friction * th,
           h.viscous_friction + h.coulomb_friction / speed * (1.0 - th * th)};
 }
 
 }  // namespace
-
-double HydraulicAxis::area_a() const { return std::numbers::pi / 4.0 * bore_diameter * bore_diameter; }
-
-double HydraulicAxis::area_b() const {
-  return std::numbers::pi / 4.0 * (bore_diameter * bore_diameter - rod_diameter * rod_diameter);
-}
-
-double HydraulicAxis::valve_coefficient() const {
-  // Unloaded extension at no_load_speed with the valve fully open (same definition as the twin's).
-  const double a_a = area_a();
-  const double a_b = area_b();
-  return no_load_speed * std::sqrt((a_a * a_a + a_b * a_b * a_b / a_a) / (supply_pressure - tank_pressure));
-}
 
 const char* to_string(Status status) {
   switch (status) {
@@ -103,35 +91,14 @@ void validate(const FeedForwardModel& model) {
   require(std::isfinite(model.payload_mass) && model.payload_mass >= 0.0, "payload mass must be >= 0");
   require(model.external_load.force.allFinite() && model.external_load.moment.allFinite(),
           "external load must be finite");
-  if (model.actuator == ActuatorKind::servo) {
-    require(std::isfinite(model.actuator_stiffness) && model.actuator_stiffness > 0.0,
-            "servo actuator stiffness k_a must be positive");
-    require(std::isfinite(model.actuator_damping) && model.actuator_damping >= 0.0,
-            "servo actuator damping c_a must be >= 0");
-  }
-  if (model.actuator == ActuatorKind::hydraulic) {
-    const HydraulicAxis& h = model.hydraulic;
-    require(std::isfinite(h.bore_diameter) && h.bore_diameter > 0.0, "hydraulic bore diameter must be positive");
-    require(std::isfinite(h.rod_diameter) && h.rod_diameter >= 0.0 && h.rod_diameter < h.bore_diameter,
-            "hydraulic rod diameter must be in [0, bore)");
-    require(std::isfinite(h.dead_volume) && h.dead_volume > 0.0, "hydraulic dead volume must be positive");
-    require(std::isfinite(h.bulk_modulus) && h.bulk_modulus > 0.0, "hydraulic bulk modulus must be positive");
-    require(std::isfinite(h.supply_pressure) && std::isfinite(h.tank_pressure) &&
-                h.supply_pressure > h.tank_pressure,
-            "hydraulic supply pressure must exceed tank pressure");
-    require(std::isfinite(h.no_load_speed) && h.no_load_speed > 0.0, "hydraulic no-load speed must be positive");
-    require(std::isfinite(h.spool_time_constant) && h.spool_time_constant >= 0.0,
-            "hydraulic spool time constant must be >= 0");
-    require(std::isfinite(h.position_gain) && h.position_gain > 0.0, "hydraulic position gain must be positive");
-    require(std::isfinite(h.feedforward_gain) && h.feedforward_gain > 0.0,
+  tt::validate(model.actuator);
+  if (model.actuator.kind == ActuatorKind::hydraulic) {
+    const HydraulicParams& h = model.actuator.hydraulic;
+    require(h.position_gain > 0.0, "hydraulic position gain must be positive");
+    require(h.feedforward_gain > 0.0,
             "hydraulic rate feed-forward gain must be positive (the command offset is integrated through it)");
-    require(std::isfinite(h.viscous_friction) && h.viscous_friction >= 0.0 && std::isfinite(h.coulomb_friction) &&
-                h.coulomb_friction >= 0.0 && std::isfinite(h.coulomb_speed) && h.coulomb_speed > 0.0,
-            "hydraulic friction must be >= 0 with a positive Coulomb speed");
-    require(std::isfinite(h.friction_reversal_speed) && h.friction_reversal_speed >= 0.0,
+    require(std::isfinite(model.friction_reversal_speed) && model.friction_reversal_speed >= 0.0,
             "hydraulic friction_reversal_speed must be finite and >= 0");
-    require(std::isfinite(h.pressure_smoothing) && h.pressure_smoothing > 0.0,
-            "hydraulic pressure smoothing must be positive");
     require(model.mechanism.actuator.length_max > model.mechanism.actuator.length_min,
             "actuator stroke must be positive for the hydraulic chambers");
   }
@@ -149,7 +116,7 @@ namespace {
 
 /// The position loop solved for the command offset, once the spool command is known.
 void finish_hydraulic_command(const FeedForwardModel& model, const OrientationState& state, Evaluation& out) {
-  const HydraulicAxis& h = model.hydraulic;
+  const HydraulicParams& h = model.actuator.hydraulic;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(out.spool_command[i]) > 1.0) out.saturated = true;
     const double e = state.command_offset[i];
@@ -167,7 +134,7 @@ void finish_hydraulic_command(const FeedForwardModel& model, const OrientationSt
 /// de/dt = (x_cmd - K_ff dl/dt - K_p e) / K_ff is integrated as state too.
 void hydraulic_command(const FeedForwardModel& model, const OrientationState& state, const Vec3& length_accel,
                        Evaluation& out) {
-  const HydraulicAxis& h = model.hydraulic;
+  const HydraulicParams& h = model.actuator.hydraulic;
   const double a_a = h.area_a();
   const double a_b = h.area_b();
   const double k_v = h.valve_coefficient();
@@ -175,7 +142,7 @@ void hydraulic_command(const FeedForwardModel& model, const OrientationState& st
   const double dp0 = h.pressure_smoothing;
   for (int i = 0; i < 3; ++i) {
     const double l_dot = out.length_rate[i];
-    const auto [fr, fr_slope] = friction(h, l_dot);
+    const auto [fr, fr_slope] = friction(model, l_dot);
     // The bore side carries whatever the force needs on top of the rod side: p_A A_A - p_B A_B = f + friction
     // holds by construction, so integration error (e.g. across the sharp Coulomb friction reversal) never
     // turns into a force error; only the common pressure level is integrated.
@@ -326,14 +293,14 @@ Evaluation evaluate_instant(const FeedForwardModel& model, const OrientationStat
   out.length_acceleration = length_accel;
 
   // 7. The command for the actuator model.
-  switch (model.actuator) {
+  switch (model.actuator.kind) {
     case ActuatorKind::rigid:
       out.length_commanded = out.length;
       out.length_commanded_rate = out.length_rate;
       break;
     case ActuatorKind::servo: {
-      const double ka = model.actuator_stiffness;
-      const double ca = model.actuator_damping;
+      const double ka = model.actuator.servo.k_a;
+      const double ca = model.actuator.servo.c_a;
       out.length_commanded = out.length + (out.force + ca * out.length_rate) / ka;
       out.length_commanded_rate = out.length_rate + (out.force_rate + ca * length_accel) / ka;
       break;
@@ -376,8 +343,8 @@ std::pair<OrientationState, PathPoint> nearby(const OrientationState& s, const P
 
 Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state, const PathPoint& point) {
   Evaluation out = evaluate_instant(model, state, point);
-  const double tau = model.hydraulic.spool_time_constant;
-  if (model.actuator != ActuatorKind::hydraulic || out.status != Status::ok || tau == 0.0) return out;
+  const double tau = model.actuator.hydraulic.spool_time_constant;
+  if (model.actuator.kind != ActuatorKind::hydraulic || out.status != Status::ok || tau == 0.0) return out;
   // The spool lags its command: x_cmd = x + tau dx/dt, with dx/dt by a central difference along the motion.
   constexpr double dt = 1e-5;  // [s]
   const auto [s_p, p_p] = nearby(state, point, out, dt);
@@ -392,8 +359,8 @@ Evaluation evaluate(const FeedForwardModel& model, const OrientationState& state
 
 OrientationState consistent_hydraulics(const FeedForwardModel& model, OrientationState state,
                                       const PathPoint& point) {
-  if (model.actuator != ActuatorKind::hydraulic) return state;
-  const HydraulicAxis& h = model.hydraulic;
+  if (model.actuator.kind != ActuatorKind::hydraulic) return state;
+  const HydraulicParams& h = model.actuator.hydraulic;
   state.pressure_b.setConstant(0.5 * (h.supply_pressure + h.tank_pressure));
   // With these pressures, the offset that makes the loop ask for the needed opening with de/dt = 0.
   state.command_offset.setZero();
@@ -591,15 +558,15 @@ Evaluation quasi_static(const FeedForwardModel& model, const PathPoint& point) {
         (c.velocity.squaredNorm() - out.length_rate[i] * out.length_rate[i]) / out.length[i] +
         (platform_node(mech, pose, (i + 1) % 3) - mech.base_node(i)).dot(c.acceleration) / out.length[i];
   }
-  switch (model.actuator) {
+  switch (model.actuator.kind) {
     case ActuatorKind::rigid:
     case ActuatorKind::hydraulic:  // at rest the position loop holds l with the spool at null
       out.length_commanded = out.length;
       out.length_commanded_rate = out.length_rate;
       break;
     case ActuatorKind::servo:
-      out.length_commanded = out.length + out.force / model.actuator_stiffness;
-      out.length_commanded_rate = out.length_rate + out.force_rate / model.actuator_stiffness;
+      out.length_commanded = out.length + out.force / model.actuator.servo.k_a;
+      out.length_commanded_rate = out.length_rate + out.force_rate / model.actuator.servo.k_a;
       break;
   }
   out.euler_zyx = euler_zyx(pose.A_world_platform);

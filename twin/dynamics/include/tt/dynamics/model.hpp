@@ -7,72 +7,13 @@
 #include <vector>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include "tt/core/actuator.hpp"
 #include "tt/core/mechanism.hpp"
 #include "tt/core/statics.hpp"
 
 namespace tt::dynamics {
 
 using Quat = Eigen::Quaterniond;
-
-/// Fidelity of the three actuators.
-enum class ActuatorModel {
-  rigid,      ///< holonomic constraint l_i(t) = l_cmd,i(t); 3 DOF remain
-  servo,      ///< linear position servo f_i = k_a (l_cmd,i - l_i) - c_a dl_i/dt
-  hydraulic,  ///< double-acting cylinder, servo valve, spool lag, the controller's position loop
-};
-
-[[nodiscard]] std::string to_string(ActuatorModel model);
-/// Throws std::invalid_argument for a name that is not "rigid", "servo" or "hydraulic".
-[[nodiscard]] ActuatorModel actuator_model_from_string(const std::string& name);
-
-struct ServoParams {
-  double k_a{1e5};  ///< position stiffness [N/m]
-  double c_a{600.0};  ///< damping on the actuator's own length rate [N s/m]
-};
-
-/// The rigid model's constraint l - l_cmd = 0 is imposed on the acceleration level with Baumgarte
-/// stabilisation  e'' + 2 beta e' + beta^2 e = 0  (critically damped), as the reference data does.
-struct RigidParams {
-  double baumgarte_beta{20.0};  ///< [1/s]
-};
-
-/// One double-acting single-rod cylinder per actuator; the three are alike. Chamber A is the bore side
-/// (its pressure extends the actuator = pushes, compression positive), chamber B the rod side.
-/// The stroke spans Mechanism::actuator.length_min .. length_max.
-struct HydraulicParams {
-  double bore_diameter{0.016};         ///< [m]
-  double rod_diameter{0.008};          ///< [m]
-  double dead_volume{5e-6};            ///< each chamber at its stroke end [m^3]
-  double bulk_modulus{1e9};            ///< effective oil bulk modulus beta [Pa]
-  double supply_pressure{50e5};        ///< p_S [Pa]
-  double tank_pressure{0.0};           ///< p_T [Pa]
-  /// No-load extension speed at full valve opening [m/s]; sets the valve flow coefficient K_v
-  /// (see valve_coefficient()).
-  double no_load_speed{3.0};
-  double spool_time_constant{0.005};   ///< first-order lag of the spool [s]
-  double position_gain{40.0};          ///< K_p: spool opening (fraction of full) per metre of error [1/m]
-  double feedforward_gain{1.0 / 3.0};  ///< K_ff: spool opening per (m/s) of commanded rate [s/m]
-  double viscous_friction{20.0};       ///< [N s/m]
-  double coulomb_friction{10.0};       ///< [N]
-  double coulomb_speed{1e-3};          ///< Coulomb friction is F_c tanh(v / coulomb_speed) [m/s]
-  /// Orifice law Q = K_v x sqrt(|dp|) sign(dp) is regularised as K_v x dp / (dp^2 + dp0^2)^(1/4), dp0 this,
-  /// so that its derivative stays finite at dp = 0 (the Newton iteration of the BDF needs it) [Pa].
-  double pressure_smoothing{1e4};
-  double stop_stiffness{1e7};          ///< end stop beyond the stroke range [N/m]
-  double stop_damping{1e4};            ///< end stop damping while penetrating [N s/m]
-
-  [[nodiscard]] double area_a() const;  ///< bore area A_A [m^2]
-  [[nodiscard]] double area_b() const;  ///< annulus area A_B [m^2]
-  /// K_v [m^3 / (s sqrt(Pa))] such that the unloaded cylinder extends at no_load_speed with the valve open.
-  [[nodiscard]] double valve_coefficient() const;
-};
-
-struct ActuatorParams {
-  ActuatorModel model{ActuatorModel::servo};
-  RigidParams rigid{};
-  ServoParams servo{};
-  HydraulicParams hydraulic{};
-};
 
 /// An external wrench (base frame) applied to the platform while window_start <= t < window_end.
 struct TimedWrench {
@@ -103,14 +44,15 @@ struct Model {
   /// Per spring i, multiplies mechanism.k: 1 intact, 0 broken (fault injection in tt-rig-emulator).
   Vec3 spring_stiffness_scale{Vec3::Ones()};
   double gravity_acceleration{9.81};       ///< [m/s^2]
-  ActuatorParams actuator{};
+  ActuatorParams actuator{};               ///< which actuator model and its parameters (tt/core/actuator.hpp)
   std::vector<TimedWrench> pushes{};       ///< external wrenches over time windows
   IntegratorOptions integrator{};
 
   [[nodiscard]] double total_mass() const { return mechanism.platform.mass + payload_mass; }
 };
 
-/// Throws std::invalid_argument naming the first inconsistent field (non-positive mass, bad tolerance, ...).
+/// Throws std::invalid_argument naming the first inconsistent field (non-positive mass, bad tolerance, ...):
+/// the mechanism's and the actuators' own checks, and a spool time constant > 0 (the spool is integrated).
 void validate(const Model& model);
 
 /// The integrated state. Hydraulic fields are ignored by the other models.

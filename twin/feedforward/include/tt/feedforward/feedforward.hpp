@@ -15,49 +15,12 @@
 
 #include <Eigen/Geometry>
 
+#include "tt/core/actuator.hpp"
 #include "tt/core/kinematics.hpp"
 #include "tt/core/statics.hpp"
 #include "tt/core/trajectory.hpp"
 
 namespace tt::feedforward {
-
-/// How the rig turns a commanded length into a force.
-enum class ActuatorKind {
-  rigid,  ///< the length is held exactly at the command (holonomic constraint)
-  servo,  ///< f_i = k_a (l_cmd,i - l_i) - c_a dl_i/dt along actuator i, compression +
-  hydraulic,  ///< double-acting cylinder, critically lapped valve, spool lag, the controller's position loop
-};
-
-/// One hydraulic axis (the three are alike) as the feed-forward inverts it: the model of PHYSICS.md §5 and of
-/// tt::dynamics' hydraulic twin (same fields and defaults as tt::dynamics::HydraulicParams, so the IK service
-/// fills it from RigDescription). Chamber A is the bore side (its pressure pushes: compression +).
-struct HydraulicAxis {
-  double bore_diameter{0.016};         ///< [m]
-  double rod_diameter{0.008};          ///< [m]
-  double dead_volume{5e-6};            ///< each chamber at its stroke end [m^3]
-  double bulk_modulus{1e9};            ///< beta [Pa]
-  double supply_pressure{50e5};        ///< p_S [Pa]
-  double tank_pressure{0.0};           ///< p_T [Pa]
-  double no_load_speed{1.5};           ///< sets the valve coefficient K_v [m/s]
-  double spool_time_constant{0.005};   ///< [s]
-  double position_gain{40.0};          ///< K_p: spool opening per metre of error [1/m]
-  double feedforward_gain{1.0 / 1.5};  ///< K_ff: spool opening per (m/s) of commanded rate [s/m]
-  double viscous_friction{20.0};       ///< [N s/m]
-  double coulomb_friction{10.0};       ///< F_c, as F_c tanh(v / coulomb_speed) [N]
-  double coulomb_speed{1e-3};          ///< [m/s]
-  double pressure_smoothing{1e4};      ///< orifice law regularisation dp0 [Pa]
-  /// The feed-forward compensates the Coulomb friction as F_c tanh(v / max(coulomb_speed, this)) [m/s]; 0 =
-  /// exactly as the plant (only for commands evaluated continuously). The plant's reversal (1 mm/s) passes in
-  /// ~0.1 ms at the accelerations of eq. 31, far inside one 2 ms setpoint and one integration substep: inverted
-  /// exactly, that spike of force rate was aliased into a command step of ~1 mm, which rang the oil column
-  /// (+-90 N) until a cable went slack (main-job-hydraulic, eq. 31). Spread over 20 mm/s the reversal takes
-  /// ~1-2 ms; the loop absorbs the residual 20 N step.
-  double friction_reversal_speed{0.02};
-
-  [[nodiscard]] double area_a() const;             ///< [m^2]
-  [[nodiscard]] double area_b() const;             ///< [m^2]
-  [[nodiscard]] double valve_coefficient() const;  ///< K_v [m^3 / (s sqrt(Pa))]
-};
 
 /// Constant description of what the feed-forward compensates. Build it once, validate() it, share it.
 struct FeedForwardModel {
@@ -66,10 +29,16 @@ struct FeedForwardModel {
   double gravity_acceleration{9.81};       ///< [m/s^2]
   double payload_mass{0.0};                ///< point mass rigidly fixed at the centroid [kg] (adds no inertia about r)
   Wrench external_load{};                  ///< constant external force at r and moment about r, base frame [N, N m]
-  ActuatorKind actuator{ActuatorKind::servo};
-  double actuator_stiffness{1e5};  ///< servo k_a [N/m]; unused for rigid
-  double actuator_damping{600.0};  ///< servo c_a [N s/m]; unused for rigid
-  HydraulicAxis hydraulic{};       ///< used for ActuatorKind::hydraulic only; stroke from mechanism.actuator
+  /// How the rig turns a commanded length into a force, inverted: rigid l_cmd = l; servo (k_a, c_a); hydraulic
+  /// (the cylinder, valve and position loop; stroke from mechanism.actuator).
+  ActuatorParams actuator{};
+  /// Hydraulic only: the feed-forward compensates the Coulomb friction as
+  /// F_c tanh(v / max(coulomb_speed, this)) [m/s]; 0 = exactly as the plant (only for commands evaluated
+  /// continuously). The plant's reversal (1 mm/s) passes in ~0.1 ms at the accelerations of eq. 31, far inside
+  /// one 2 ms setpoint and one integration substep: inverted exactly, that spike of force rate is aliased into
+  /// a command step of ~1 mm, which rings the oil column until a cable goes slack. Spread over 20 mm/s the
+  /// reversal takes ~1-2 ms; the loop absorbs the residual 20 N step.
+  double friction_reversal_speed{0.02};
 };
 
 /// The paper's rig with the reference servo actuators (k_a = 1e5 N/m, c_a = 600 N s/m), no gravity.

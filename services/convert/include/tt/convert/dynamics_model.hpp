@@ -1,0 +1,27 @@
+#pragma once
+// tt::RigDescription <-> the twin's whole model (tt::dynamics::Model). Its own target (tt::convert_dynamics) so
+// that only the processes that integrate a plant link the dynamics and SUNDIALS.
+
+#include <string>
+
+#include "tt/convert/rig_description.hpp"
+#include "tt/dynamics/model.hpp"
+#include "tt/estimation/model.hpp"
+
+namespace tt::convert {
+
+/// What a twin of `model` publishes about itself (describe_rig of its mechanism, actuators and load).
+[[nodiscard]] tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend,
+                                              const std::string& version, double command_timeout);
+
+/// The twin model a description states (mechanism, payload, gravity, actuator model and parameters).
+/// Throws std::invalid_argument naming a bad field.
+[[nodiscard]] dynamics::Model dynamics_model_from(const tt::RigDescription& description);
+
+/// The estimator's model of a rig described by `model`: its mechanism, payload and gravity; a hydraulic
+/// rig's measured force is the chamber force (friction included, ForceSensing); the default sensor noise
+/// unless `noise_length` / `noise_force` (standard deviations, > 0) say otherwise.
+[[nodiscard]] estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length = 0.0,
+                                                              double noise_force = 0.0);
+
+}  // namespace tt::convert

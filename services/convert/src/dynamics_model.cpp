@@ -1,0 +1,43 @@
+#include "tt/convert/dynamics_model.hpp"
+
+namespace tt::convert {
+
+tt::RigDescription describe_rig(const dynamics::Model& model, Backend backend, const std::string& version,
+                                double command_timeout) {
+  const RigLoad load{.payload_mass = model.payload_mass,
+                     .gravity = model.gravity,
+                     .gravity_acceleration = model.gravity_acceleration};
+  return describe_rig(model.mechanism, model.actuator, load, backend, version, command_timeout);
+}
+
+dynamics::Model dynamics_model_from(const tt::RigDescription& d) {
+  dynamics::Model model;
+  model.mechanism = mechanism_from(d);
+  const RigLoad load = load_from(d);
+  model.payload_mass = load.payload_mass;
+  model.gravity = load.gravity;
+  model.gravity_acceleration = load.gravity_acceleration;
+  model.actuator = actuator_from(d);
+  dynamics::validate(model);
+  return model;
+}
+
+estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length, double noise_force) {
+  estimation::EstimatorModel m;
+  m.mechanism = model.mechanism;
+  m.payload_mass = model.payload_mass;
+  m.gravity = model.gravity;
+  m.gravity_acceleration = model.gravity_acceleration;
+  if (model.actuator.kind == ActuatorKind::hydraulic) {
+    const HydraulicParams& h = model.actuator.hydraulic;
+    m.force_sensing.includes_cylinder_friction = true;
+    m.force_sensing.viscous_friction = h.viscous_friction;
+    m.force_sensing.coulomb_friction = h.coulomb_friction;
+    m.force_sensing.coulomb_speed = h.coulomb_speed;
+  }
+  if (noise_length > 0) m.noise.length = noise_length;
+  if (noise_force > 0) m.noise.force = noise_force;
+  return m;
+}
+
+}  // namespace tt::convert
