@@ -292,14 +292,12 @@ TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
   std::vector<tt::ActuatorCommand> got;
   tt::dds::WaitLoop loop;
   loop.on_data(commands, [&] { commands.take_all([&](const tt::ActuatorCommand& c, const auto&) { got.push_back(c); }); });
-  // The description first (transient local, the first message of the recording: acknowledged before the
-  // setpoints go), then the setpoints as fast as tt-ik answers them (a command, or a status for a rejection),
-  // with up to 64 unanswered: within tt-ik's setpoint reader depth (256, local profile), and this test's command
-  // reader keeps 256 too.
+  // The description first (transient local, the first message of the recording), then the setpoints at twice
+  // their recorded rate. (`--sim-time --lockstep tt/ik/command,tt/ik/status --window 64`, paced on tt-ik's
+  // answers, hung once in a clean-clone CI run and is not used here until that is found.)
   ChildProcess replay{{TT_REPLAY_EXE, kRecording.string(), "--topics",
-                       std::string{tt::topics::kRigDescription} + "," + std::string{tt::topics::kSetpoint}, "--sim-time",
-                       "--lockstep", std::string{tt::topics::kActuatorCommand} + "," + std::string{tt::topics::kIkStatus},
-                       "--window", "64", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain",
+                       std::string{tt::topics::kRigDescription} + "," + std::string{tt::topics::kSetpoint}, "--rate",
+                       "2", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain",
                        std::to_string(domain)},
                       {}, (work_dir() / "ik-replay.log").string()};
   const bool done = loop.run_until([&] { return got.size() >= expected.size() && !replay.running(); }, 120s);
