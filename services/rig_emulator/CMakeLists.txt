@@ -10,5 +10,5 @@ target_link_libraries(tt_rig_emulator_core PUBLIC tt::dynamics tt::modbus_map PR
 tt_warnings(tt_rig_emulator_core)
 
 add_executable(tt-rig-emulator src/main.cpp src/truth_publisher.cpp)
-target_link_libraries(tt-rig-emulator PRIVATE tt::rig_emulator_core tt::dds tt::msgs tt::convert tt::cli)
+target_link_libraries(tt-rig-emulator PRIVATE tt::rig_emulator_core tt::dds tt::msgs tt::convert_dynamics tt::cli)
 tt_warnings(tt-rig-emulator)

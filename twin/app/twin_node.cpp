@@ -429,23 +429,8 @@ class TwinNode {
     st.clamped(clamped_);
     states_.write(st);
 
-    tt::TwinTruth tr;
-    tr.header().stamp_ns(stamp);
-    tr.position_base(convert::to_array(s.r_world));
-    tr.orientation_wxyz(convert::to_wxyz(s.q_world_platform));
-    tr.velocity_base(convert::to_array(s.v_world));
-    tr.angular_velocity_body(convert::to_array(s.omega_body));
-    tr.spring_length(convert::to_array(s.spring_length));
-    tr.actuator_length(convert::to_array(s.length));
-    tr.actuator_length_rate(convert::to_array(s.length_rate));
-    tr.actuator_force(convert::to_array(s.force));
-    tr.cable_tension(convert::to_array(s.tension));
-    const Mat3& Ib = options_.model.mechanism.platform.inertia_body;
-    const double kinetic = 0.5 * options_.model.total_mass() * s.v_world.squaredNorm() + 0.5 * s.omega_body.dot(Ib * s.omega_body);
-    tr.energy_kinetic(kinetic);
-    tr.energy_total(s.energy);
-    tr.energy_potential(s.energy - kinetic);
-    truth_.write(tr);
+    tt::TwinTruth truth = convert::twin_truth_from(options_.model, s, stamp);
+    truth_.write(truth);
   }
 
   dds::Node& node_;

@@ -1,4 +1,5 @@
 #include "tt/convert/dynamics_model.hpp"
+#include "tt/convert/vector.hpp"
 
 namespace tt::convert {
 
@@ -38,6 +39,27 @@ estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, do
   if (noise_length > 0) m.noise.length = noise_length;
   if (noise_force > 0) m.noise.force = noise_force;
   return m;
+}
+
+tt::TwinTruth twin_truth_from(const dynamics::Model& model, const dynamics::Sample& s, std::int64_t stamp_ns) {
+  tt::TwinTruth tr;
+  tr.header().stamp_ns(stamp_ns);
+  tr.position_base(convert::to_array(s.r_world));
+  tr.orientation_wxyz(convert::to_wxyz(s.q_world_platform));
+  tr.velocity_base(convert::to_array(s.v_world));
+  tr.angular_velocity_body(convert::to_array(s.omega_body));
+  tr.spring_length(convert::to_array(s.spring_length));
+  tr.actuator_length(convert::to_array(s.length));
+  tr.actuator_length_rate(convert::to_array(s.length_rate));
+  tr.actuator_force(convert::to_array(s.force));
+  tr.cable_tension(convert::to_array(s.tension));
+  const Mat3& inertia = model.mechanism.platform.inertia_body;
+  const double kinetic =
+      0.5 * model.total_mass() * s.v_world.squaredNorm() + 0.5 * s.omega_body.dot(inertia * s.omega_body);
+  tr.energy_kinetic(kinetic);
+  tr.energy_total(s.energy);
+  tr.energy_potential(s.energy - kinetic);
+  return tr;
 }
 
 }  // namespace tt::convert

@@ -25,10 +25,6 @@ namespace tt::rig_emulator {
 /// header.writer_id of the emulator's truth samples (the participant's name).
 inline constexpr const char* kTruthWriterId = "tt-rig-emulator (test rig truth)";
 
-/// The TwinTruth of one true plant state, stamped `stamp_ns` (the run's wall clock).
-[[nodiscard]] tt::TwinTruth to_truth(const dynamics::Model& model, const dynamics::Sample& sample,
-                                     std::int64_t stamp_ns);
-
 class TruthPublisher {
  public:
   /// Creates the participant (named kTruthWriterId) and the writer on tt/twin/truth (its QoS profile: best

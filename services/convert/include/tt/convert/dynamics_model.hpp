@@ -6,6 +6,8 @@
 
 #include "tt/convert/rig_description.hpp"
 #include "tt/dynamics/model.hpp"
+#include "tt/dynamics/simulator.hpp"
+#include "tt/msgs/TwinTruth.h"
 #include "tt/estimation/model.hpp"
 
 namespace tt::convert {
@@ -23,5 +25,9 @@ namespace tt::convert {
 /// unless `noise_length` / `noise_force` (standard deviations, > 0) say otherwise.
 [[nodiscard]] estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length = 0.0,
                                                               double noise_force = 0.0);
+
+/// The TwinTruth of one true state of a plant of `model` (the twin's, or the rig emulator's), stamped `stamp_ns`.
+[[nodiscard]] tt::TwinTruth twin_truth_from(const dynamics::Model& model, const dynamics::Sample& sample,
+                                            std::int64_t stamp_ns);
 
 }  // namespace tt::convert
