@@ -54,8 +54,9 @@ options of every kind:
   --wait            follow the goal until it ends (succeeded, aborted, cancelled, rejected); without it,
                     return after the planner's first answer (accepted, executing or rejected)
   --wait-ready S    while the planner refuses the goal because the loop is not ready yet (no rig state or
-                    description, the rig not yet enabled, no IK service ready), send it again, for up to S s;
-                    those refusals are logged, not printed; past S the last one is the answer (exit 4)
+                    description, the rig not yet enabled, no IK service ready, the platform not yet at rest),
+                    send it again, for up to S s; those refusals are logged, not printed; past S the last one
+                    is the answer (exit 4)
 Positions in the base frame [m], times [s]. --timeout bounds the wait for the planner's first answer; with
 --wait the goal is then followed until it ends, or until the planner goes away.
 exit status: 0 accepted/executing (no --wait) or succeeded; 3 no planner answered within --timeout, or the

@@ -89,13 +89,15 @@ class ControlLoop : public ::testing::Test {
   void send_goal(tt::Goal goal, bool retry_disabled = true) {
     goal_id_ = goal.goal_id();
     setpoints_seen_ = 0;
-    for (int attempt = 0; attempt < 50; ++attempt) {
+    // A minute: several times the longest settling of a platform a fault caught at full speed (rig_moving).
+    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < give_up) {
       last_status_.reset();
       goals_->write(goal);
       if (!loop_->run_until([this] { return last_status_.has_value(); }, 5s)) return;
       const tt::GoalReason why = last_status_->reason_code();
       const bool not_ready = why == tt::GOAL_REASON_NO_RIG || why == tt::GOAL_REASON_NO_IK ||
-                             (retry_disabled && why == tt::GOAL_REASON_RIG_DISABLED);
+                             why == tt::GOAL_REASON_RIG_MOVING || (retry_disabled && why == tt::GOAL_REASON_RIG_DISABLED);
       if (last_status_->state() != tt::GOAL_STATE_REJECTED || !not_ready) return;
       loop_->run_until([] { return false; }, 200ms);
     }

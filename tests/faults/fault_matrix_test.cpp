@@ -6,7 +6,10 @@
 //  - no command is applied after the rig reported the fault (RigState.last_command_seq stands still);
 //  - the planner aborts the goal, with a reason (when the planner itself is the one that is gone, the rig alone
 //    must catch it);
-//  - the detection times (fault to the rig's fault, fault to the planner's abort) are measured and printed.
+//  - the detection times (fault to the rig's fault, fault to the planner's abort) are measured and printed;
+//  - then the operator's way back works: what was killed is started again, the rig reset and enabled, and the
+//    eq. 31 circle succeeds again (the planner would refuse it, rig_moving, while a platform the fault caught
+//    mid-motion still swings; the sim-time twin lets it settle as it faults). The time to acceptance is printed.
 // Each case its own DDS domain, 210..215 (label dds).
 
 #include <gtest/gtest.h>
@@ -29,6 +32,7 @@
 #include "tt/dds/wait_loop.hpp"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/RigControlPubSubTypes.h"
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
@@ -61,6 +65,7 @@ class FaultMatrix : public ::testing::Test {
     states_.emplace(*participant_, std::string(tt::topics::kRigState));
     statuses_.emplace(*participant_, std::string(tt::topics::kGoalStatus));
     goals_.emplace(*participant_, std::string(tt::topics::kGoal));
+    control_.emplace(*participant_, std::string(tt::topics::kRigControl));
     loop_.emplace();
     loop_->on_data(*states_, [this] {
       states_->take_all([this](const tt::RigState& s, const auto&) {
@@ -83,9 +88,14 @@ class FaultMatrix : public ::testing::Test {
       });
     });
     // The main job's processes with the deployment's defaults; the rig starts enabled.
-    twin_ = spawn("twin", {TT_TWIN, "--actuator", "servo", "--start", "0,0,0.5", "--enabled"});
-    ik_ = spawn("ik", {TT_IK, "--mode", "dynamic"});
-    planner_ = spawn("planner", {TT_PLANNER});
+    for (Victim v : {Victim::twin, Victim::ik, Victim::planner}) respawn(v);
+  }
+
+  void respawn(Victim v) {
+    const std::string again = process_(v) ? "-restarted" : "";
+    if (v == Victim::twin) twin_ = spawn("twin" + again, {TT_TWIN, "--actuator", "servo", "--start", "0,0,0.5", "--enabled"});
+    if (v == Victim::ik) ik_ = spawn("ik" + again, {TT_IK, "--mode", "dynamic"});
+    if (v == Victim::planner) planner_ = spawn("planner" + again, {TT_PLANNER});
   }
 
   std::unique_ptr<ChildProcess> spawn(const std::string& what, std::vector<std::string> args) {
@@ -103,6 +113,7 @@ class FaultMatrix : public ::testing::Test {
     states_.reset();
     statuses_.reset();
     goals_.reset();
+    control_.reset();
     participant_.reset();
     for (auto* child : {&planner_, &ik_, &twin_})
       if (*child) (*child)->stop();
@@ -119,7 +130,8 @@ class FaultMatrix : public ::testing::Test {
     applied_after_fault_ = false;
   }
 
-  ChildProcess& process(Victim v) { return v == Victim::planner ? *planner_ : v == Victim::ik ? *ik_ : *twin_; }
+  std::unique_ptr<ChildProcess>& process_(Victim v) { return v == Victim::planner ? planner_ : v == Victim::ik ? ik_ : twin_; }
+  ChildProcess& process(Victim v) { return *process_(v); }
 
   std::string logs() const {
     return "--- tt-planner\n" + planner_->output() + "--- tt-ik\n" + ik_->output() + "--- tt-twin\n" + twin_->output();
@@ -244,6 +256,76 @@ class FaultMatrix : public ::testing::Test {
     if (planner_gone) {
       ASSERT_TRUE(fault_seen_) << "with the planner gone the rig must catch the stopped stream\n" << logs();
     }
+    ASSERT_NO_FATAL_FAILURE(recover(victim, fault));
+  }
+
+  void request(tt::RigRequest r, const char* why) {
+    tt::RigControl c;
+    c.request(r);
+    c.reason(why);
+    c.header().writer_id("fault-matrix-test");
+    control_->write(c);
+  }
+
+  // The operator's way back after the fault.
+  void recover(Victim victim, Fault fault) {
+    const auto t0 = Clock::now();
+    if (fault == Fault::kill) respawn(victim);
+    // A restarted process is found by discovery a moment later, and until then what is written to it goes to
+    // the dead one's stale match: each request is sent again until the rig's state shows it (both are idempotent).
+    const auto until_mode = [this](tt::RigRequest r, tt::RigMode mode) {
+      for (int i = 0; i < 40; ++i) {
+        request(r, "fault matrix: recovery");
+        if (loop_->run_until([&] { return last_state_ && last_state_->mode() == mode; }, 500ms)) return true;
+      }
+      return false;
+    };
+    ASSERT_TRUE(until_mode(tt::RIG_REQUEST_RESET, tt::RIG_MODE_DISABLED)) << "the rig did not reset\n" << logs();
+    ASSERT_TRUE(until_mode(tt::RIG_REQUEST_ENABLE, tt::RIG_MODE_ENABLED)) << "the rig did not enable\n" << logs();
+
+    tt::Goal goal;
+    goal.kind(tt::GOAL_KIND_CIRCLE_EQ31);
+    goal.radii({0.2, 0.1});
+    goal.height(0.4);
+    goal.period(1.0);
+    goal.number_of_periods(2);
+    goal.centre_xy({0.0, 0.0});
+    // The platform a stopped stream caught at full speed settles with a time constant of seconds (measured 2-15
+    // s until rest here): a minute is several times that.
+    const auto give_up = Clock::now() + 60s;
+    std::optional<Clock::time_point> first_moving;
+    for (int sent = 1;; ++sent) {
+      // A new id for every send: an answer to an earlier one (the restarted planner not yet matched) is not
+      // taken for this one's.
+      goal_id_ = "fault-matrix-recovery-" + std::to_string(sent) + "-" +
+                 ::testing::UnitTest::GetInstance()->current_test_info()->name();
+      goal.goal_id(goal_id_);
+      status_.reset();
+      goals_->write(goal);
+      if (!loop_->run_until([this] { return status_.has_value(); }, 2s)) {
+        ASSERT_LT(Clock::now(), give_up) << "no answer to the goal\n" << logs();
+        continue;
+      }
+      if (!tt::msgs::refused_until_ready(*status_)) break;
+      if (status_->reason_code() == tt::GOAL_REASON_RIG_MOVING && !first_moving) first_moving = Clock::now();
+      ASSERT_LT(Clock::now(), give_up) << "the loop was not ready again: " << status_->reason() << "\n" << logs();
+      loop_->run_until([] { return false; }, 200ms);
+    }
+    const auto accepted = Clock::now();
+    ASSERT_NE(status_->state(), tt::GOAL_STATE_REJECTED) << status_->reason() << "\n" << logs();
+    ASSERT_TRUE(loop_->run_until(
+        [this] {
+          return status_->state() != tt::GOAL_STATE_EXECUTING && status_->state() != tt::GOAL_STATE_ACCEPTED;
+        },
+        60s))
+        << "the goal after the recovery did not end\n" << logs();
+    std::printf("FAULT MATRIX: %s %s: recovered, goal accepted %.1f s after the recovery began (%.1f s refused as "
+                "rig_moving), eq. 31 %s%s%s\n",
+                name(victim), name(fault), seconds_since(t0, accepted),
+                first_moving ? seconds_since(*first_moving, accepted) : 0.0,
+                status_->state() == tt::GOAL_STATE_SUCCEEDED ? "succeeded" : "did not succeed",
+                status_->reason().empty() ? "" : ": ", status_->reason().c_str());
+    EXPECT_EQ(status_->state(), tt::GOAL_STATE_SUCCEEDED) << status_->reason() << "\n" << logs();
   }
 
   std::map<std::string, std::string> env_;
@@ -252,6 +334,7 @@ class FaultMatrix : public ::testing::Test {
   std::optional<tt::dds::Reader<tt::RigStatePubSubType>> states_;
   std::optional<tt::dds::Reader<tt::GoalStatusPubSubType>> statuses_;
   std::optional<tt::dds::Writer<tt::GoalPubSubType>> goals_;
+  std::optional<tt::dds::Writer<tt::RigControlPubSubType>> control_;
   std::optional<tt::dds::WaitLoop> loop_;
   std::string goal_id_;
   std::optional<tt::GoalStatus> status_;

@@ -31,7 +31,7 @@ constexpr std::uint32_t enum_size(tt::Backend) { return 2; }
 constexpr std::uint32_t enum_size(tt::ActuatorModel) { return 3; }
 constexpr std::uint32_t enum_size(tt::GoalKind) { return 6; }
 constexpr std::uint32_t enum_size(tt::GoalState) { return 6; }
-constexpr std::uint32_t enum_size(tt::GoalReason) { return tt::GOAL_REASON_INTERNAL + 1U; }
+constexpr std::uint32_t enum_size(tt::GoalReason) { return tt::GOAL_REASON_RIG_MOVING + 1U; }
 constexpr std::uint32_t enum_size(tt::IkReason) { return 12; }
 constexpr std::uint32_t enum_size(tt::RigMode) { return 4; }
 constexpr std::uint32_t enum_size(tt::PoseEstimate) { return 3; }

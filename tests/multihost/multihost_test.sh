@@ -5,7 +5,7 @@
 #      the namespaces within 20 um;
 #   2. the rig's link is cut for longer than every deadline and the participant lease: the planner aborts the
 #      running goal, the rig holds and faults; restored, the rig is seen again, still in fault until a reset,
-#      and after a reset and a slow move back to the start eq. 31 succeeds again within 6 mm;
+#      and after a reset and a slow move back to the start eq. 31 succeeds again within 2 mm;
 #   3. the primary discovery server is stopped: a participant started afterwards still discovers the rig
 #      (through the backup); with the backup stopped too it does not (so discovery really is the servers').
 # Every host runs `tt-launch --host NAME hosts.json` (the ds host's launcher runs both discovery servers, the
@@ -193,16 +193,15 @@ log "rig seen again at $(elapsed) s: $(jq -c '.state | {mode}' "$work/state-afte
 jq -e '.state.mode == "fault"' "$work/state-after.json" >/dev/null || fail "the rig did not fault on the cut (state: $(cat "$work/state-after.json"))"
 ctl ttctl rig enable --timeout 3 >/dev/null 2>&1 && fail "ENABLE from FAULT was accepted without a reset"
 ctl ttctl rig reset --timeout 10 >/dev/null || fail "reset after the cut"
-# The rig held where the cut caught it, mid-circle at 1.3 m/s: the platform was left swaying on its springs
-# (about 1 m/s and 8 rad/s right after the reset here), and the sway decays only as twin time passes (time
-# constant ~3 s; in sim time the twin's clock stands still while no command comes). Bring it back to the start
-# slowly, as an operator would, so that the sway has died down before the precision goal.
+# The rig held where the cut caught it, mid-circle at 1.3 m/s, and the platform was left swaying on its
+# springs: the sim-time twin integrates that settling when it faults (20-37 s of rig time), and the planner
+# refuses a goal until the platform is at rest (rig_moving, which --wait-ready sends again). Bring it back to
+# the start slowly, as an operator would.
 ctl ttctl rig enable --timeout 10 >/dev/null || fail "enable after the reset"
-ctl ttctl goal move-to 0,0,0.5 --duration 20 --wait --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
-# Bound 6 mm, not 20 um as before the cut: what is left of the sway after the slow move still shows
-# (measured 1.4..2.9 mm, deploy/multihost/README.md, and 1.33, 2.17 mm in 2 runs here; 4.7..19 mm with a move as
-# fast as the limits allow).
-ctl tt-mission --goals eq31 --periods 2 --max-error 0.006 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
+ctl ttctl goal move-to 0,0,0.5 --duration 20 --wait --wait-ready 40 --timeout 10 >"$work/goal-home.jsonl" || fail "move back to the start after the reset"
+# Bound 2 mm, not 20 um as before the cut: what is left of the twist the slow move excites still shows
+# (measured 0.07..0.59 mm in 5 runs here since the twin settles a held plant; 1.3..2.9 mm before).
+ctl tt-mission --goals eq31 --periods 2 --max-error 0.002 --timeout 20 --out "$work/summary-after.json" >"$work/mission-after.log" 2>&1 \
   || { cat "$work/mission-after.log" >&2; fail "eq31 after the link came back and a reset"; }
 log "eq. 31 again after reset at $(elapsed) s: $(jq -c '[.trajectories[0] | .samples, .max_error_m, .rms_error_m]' "$work/summary-after.json")"
 

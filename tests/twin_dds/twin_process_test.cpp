@@ -395,9 +395,18 @@ TEST(TwinProcess, EstopHoldsWhereTheRigStoodAndRefusesCommandsUntilReset) {
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ESTOP));
   EXPECT_TRUE(twin.state->fault_flags() & tt::RIG_FAULT_ESTOP);
   EXPECT_EQ(twin.state->last_command_seq(), last);
+  // Sim time: the twin integrated the held plant's settling as it left ENABLED, so its clock is ahead of the
+  // last command by that settling (at most its 60 s cap), and the platform is at rest.
+  const double t_settled = static_cast<double>(twin.state->header().stamp_ns()) * 1e-9;
+  EXPECT_GT(t_settled, t_stop);
+  EXPECT_LE(t_settled, t_stop + 60.0 + 1e-9);
+  const std::optional<tt::TwinTruth> settled = twin.truth_at(t_settled);
+  ASSERT_TRUE(settled);
+  EXPECT_LT(to_eigen(settled->velocity_base()).norm(), 1e-3);
+  t = t_settled;
 
   // Commands keep coming (as they would from a planner that has not noticed yet): none is applied, and the
-  // actuators settle at the held command: where the ramp stood at the e-stop, not further along it.
+  // actuators stay at the held command: where the ramp stood at the e-stop, not further along it.
   for (int k = 0; k < 20; ++k) {
     t += 0.05;
     ASSERT_TRUE(twin.step(t, start.hold + rate * (t - 0.1), rate));
@@ -408,8 +417,7 @@ TEST(TwinProcess, EstopHoldsWhereTheRigStoodAndRefusesCommandsUntilReset) {
   ASSERT_TRUE(held);
   // The servo at rest sits f / k_a (about 1 mm) short of its command; the ramp would have gone on by 10 cm.
   EXPECT_LT(max_abs(to_eigen(held->actuator_length()) - (commanded_at_stop + (start.length - start.hold))), 2e-4);
-  // Still swaying on its lightly damped springs (0.5 N s/m): the servo's compliance lets the lengths follow
-  // by f / k_a, millimetres per second at most.
+  // At rest: what the platform's residual sway leaves of the lengths' rate through the servo's compliance.
   EXPECT_LT(max_abs(to_eigen(held->actuator_length_rate())), 5e-3);
 
   twin.control(tt::RIG_REQUEST_ENABLE);  // refused: reset first

@@ -11,6 +11,7 @@
 #include "tt/convert/pose_estimate.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/mechanism_file.hpp"
+#include "tt/core/rest.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dynamics/simulator.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
@@ -186,12 +187,41 @@ class TwinNode {
 
   void fault(std::uint32_t bits, const std::string& reason) {
     const bool was = lifecycle_.mode() == rig::RigMode::fault;
+    const bool was_enabled = lifecycle_.enabled();
     lifecycle_.raise(bits, reason);
     hold();
     if (!was) {
       node_.log().error("fault: {}; holding", reason);
       node_.report_error(reason);
     }
+    if (was_enabled) settle_held_plant();
+  }
+
+  // Sim time: only commands drive the twin's clock, and none come once the rig has left ENABLED. A plant the
+  // hold caught mid-motion would stand still mid-swing until the next command: the goal after a reset would
+  // start from a platform moving as fast as when the fault came, its actuators stopping dead then (cable
+  // slack, or a tracking abort from the sway; seen after a cut link). A physical rig settles while the
+  // operator reacts, over seconds on these lightly damped springs; the sim-time twin integrates that settling
+  // at once, so its clock jumps ahead by it. Rest here is well inside the planner's (tt/core/rest.hpp), so a
+  // goal after the reset is accepted at once. (In wall time the plant settles as the clock runs.)
+  void settle_held_plant() {
+    if (!sim_time() || settling_) return;
+    settling_ = true;
+    constexpr double kSettleMax = 60.0;  // [s] of rig time; the slowest settling seen took about 20 s
+    constexpr RestThresholds kRest{1e-3, 1e-2};
+    const double t0 = simulator_.state().t;
+    for (double t = t0; t < t0 + kSettleMax;) {
+      const dynamics::Sample now = simulator_.sample();
+      if (!why_moving(now.v_world, now.omega_body, kRest)) break;
+      advance_to(std::min(t + 0.1, t0 + kSettleMax));
+      if (!(simulator_.state().t > t)) break;  // the integration failed (a fault says so): no settling
+      t = simulator_.state().t;
+    }
+    settling_ = false;
+    const dynamics::Sample s = simulator_.sample();
+    node_.log().info("held plant settled over {:.2f} s of rig time ({:.2g} m/s, {:.2g} rad/s left)", s.t - t0,
+                     s.v_world.norm(), s.omega_body.norm());
+    publish_state();
   }
 
   void on_control() {
@@ -211,6 +241,7 @@ class TwinNode {
       else node_.log().info("rig control {} from {} ({}): now {}", static_cast<int>(c.request()), c.header().writer_id(),
                             c.reason(), static_cast<int>(to_msg(lifecycle_.mode())));
       if (!lifecycle_.enabled()) hold();
+      if (was_enabled && !lifecycle_.enabled()) settle_held_plant();
       if (r == rig::Request::reset || r == rig::Request::enable) node_.set_mode(tt::PROCESS_MODE_RUNNING);
       publish_state();
     });
@@ -454,6 +485,7 @@ class TwinNode {
   std::int64_t steady_start_ns_{dds::steady_now_ns()};
   std::int64_t wall_start_ns_{dds::wall_now_ns()};
   bool clamped_{false};
+  bool settling_{false};
   std::uint64_t clamp_count_{0};
   std::uint64_t overruns_{0};
   std::uint64_t overruns_in_a_row_{0};

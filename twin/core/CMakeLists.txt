@@ -9,7 +9,8 @@ add_library(tt_core
   src/statics.cpp
   src/limits.cpp
   src/workspace.cpp
-  src/trajectory.cpp)
+  src/trajectory.cpp
+  src/rest.cpp)
 add_library(tt::core ALIAS tt_core)
 target_include_directories(tt_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -314,7 +314,7 @@ class Mission {
     const auto give_up = std::chrono::steady_clock::now() +
                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(options_.ready_timeout));
-    std::string last_not_ready;
+    std::optional<tt::GoalReason> last_not_ready;  // logged once per reason, not per figure of its text
     for (;;) {
       status_.reset();
       goals_.write(goal);
@@ -325,12 +325,14 @@ class Mission {
       }
       // "no rig ...": the planner has not heard from the rig yet; "the rig is disabled": our enable and the goal
       // raced (two writers, no order between them) and the planner has not seen the enabled state yet; "no IK
-      // service ready": tt-ik is not up, or still waits for the rig description.
+      // service ready": tt-ik is not up, or still waits for the rig description; "still moving": the platform
+      // settles after a fault that caught it mid-motion.
       const std::string& why = status_->reason();
       const bool not_ready = tt::msgs::refused_until_ready(*status_);
       if (!not_ready) break;
-      if (why != last_not_ready) node_.log().info("goal '{}' refused for now, sending it again: {}", goal_id_, why);
-      last_not_ready = why;
+      if (status_->reason_code() != last_not_ready)
+        node_.log().info("goal '{}' refused for now, sending it again: {}", goal_id_, why);
+      last_not_ready = status_->reason_code();
       if (std::chrono::steady_clock::now() > give_up) {
         node_.log().error("the loop was not ready within --ready-timeout {} s: {}", options_.ready_timeout, why);
         loop_not_ready_ = true;

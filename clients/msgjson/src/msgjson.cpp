@@ -209,7 +209,7 @@ constexpr std::string_view kGoalState[] = {"accepted", "rejected", "executing", 
 constexpr std::string_view kGoalReason[] = {"none",          "no_rig",           "rig_disabled",   "no_ik",
                                            "rig_not_ready", "busy",             "invalid_goal",   "out_of_workspace",
                                            "rig_fault",     "rig_silent",       "loop_stalled",   "ik_lost",
-                                           "tracking_error", "cancelled",       "internal"};
+                                           "tracking_error", "cancelled",       "internal",       "rig_moving"};
 constexpr std::string_view kIkReason[] = {"ok",           "not_finite",     "out_of_stroke",    "speed_limit",
                                           "no_equilibrium", "unstable",     "actuator_pulls",   "force_limit",
                                           "cable_slack",  "near_singularity", "no_description", "internal"};
@@ -223,7 +223,7 @@ static_assert(std::size(kBackend) == tt::BACKEND_HARDWARE + 1U);
 static_assert(std::size(kActuatorModel) == tt::ACTUATOR_MODEL_HYDRAULIC + 1U);
 static_assert(std::size(kGoalKind) == tt::GOAL_KIND_CANCEL + 1U);
 static_assert(std::size(kGoalState) == tt::GOAL_STATE_CANCELLED + 1U);
-static_assert(std::size(kGoalReason) == tt::GOAL_REASON_INTERNAL + 1U);
+static_assert(std::size(kGoalReason) == tt::GOAL_REASON_RIG_MOVING + 1U);
 static_assert(std::size(kIkReason) == tt::IK_REASON_INTERNAL + 1U);
 static_assert(std::size(kRigMode) == tt::RIG_MODE_ESTOP + 1U);
 static_assert(std::size(kPoseEstimateKind) == tt::POSE_ESTIMATE_DYNAMIC + 1U);

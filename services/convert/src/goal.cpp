@@ -63,6 +63,7 @@ tt::GoalReason goal_reason_from(planning::GoalReason reason) {
     case R::tracking_error: return tt::GOAL_REASON_TRACKING_ERROR;
     case R::cancelled: return tt::GOAL_REASON_CANCELLED;
     case R::internal: return tt::GOAL_REASON_INTERNAL;
+    case R::rig_moving: return tt::GOAL_REASON_RIG_MOVING;
   }
   return tt::GOAL_REASON_INTERNAL;
 }

@@ -21,6 +21,10 @@ A goal that arrives while another executes is rejected (cancel first).
   --rig-timeout S         rig silence that aborts a goal (default 0.5)
   --speed-max M/S         centroid speed of lead-ins and moves without a duration (default 0.25)
   --acceleration-max M/S2 their acceleration (default 1.5)
+  --rest-speed M/S        a goal is accepted only while the rig's estimated centroid speed is below this
+                          (default 0.02); refused otherwise with reason rig_moving, which tt-mission and
+                          ttctl goal --wait-ready send again
+  --rest-angular-speed R  and its estimated angular speed below this [rad/s] (default 0.2)
   --stall-timeout S       sim time: abort when the loop stalls this long (default 5)
   --require-ik yes|no     yes (default): accept a goal only while tt-ik reports RUNNING on tt/health (it does
                           once it has the rig description), and abort a goal when tt-ik stops or its liveliness
@@ -49,6 +53,8 @@ int main(int argc, char** argv) {
     options.runner.tracking_bound = args.positive("--tracking-bound", 0.05);
     options.rig_timeout = args.positive("--rig-timeout", 0.5);
     options.stall_timeout = args.positive("--stall-timeout", 5.0);
+    options.rest.speed = args.positive("--rest-speed", options.rest.speed);
+    options.rest.angular_speed = args.positive("--rest-angular-speed", options.rest.angular_speed);
     const std::string require_ik = args.string("--require-ik", "yes");
     if (require_ik != "yes" && require_ik != "no")
       throw std::invalid_argument("--require-ik: '" + require_ik + "' is neither yes nor no");

@@ -139,6 +139,15 @@ std::optional<NotReady> PlannerNode::why_not_ready() const {
     if (auto ik = why_ik_not_ready(ik_peers_, options_.ik_process_name, dds::steady_now_ns(), options_.ik_health_timeout))
       return NotReady{R::no_ik, kNoIk + ik->text};
   }
+  // After a goal that ended at rest, with nothing since, what moves is that goal's residual sway (a goal
+  // starts there, rest_position): only a rig something else has moved (a fault, a reset, another client) must
+  // be seen at rest first. In sim time the twin's clock stands still between goals, so such a residual would
+  // never decay.
+  if (!runner_.rest_position()) {
+    if (auto moving = why_moving(convert::to_eigen(last_state_->velocity_estimate_base()),
+                                 convert::to_eigen(last_state_->angular_velocity_estimate_body()), options_.rest))
+      return NotReady{R::rig_moving, *moving};
+  }
   return std::nullopt;
 }
 

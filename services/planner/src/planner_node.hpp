@@ -18,12 +18,14 @@
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/msgs/SetpointPubSubTypes.h"
 #include "tt/planning/goal_runner.hpp"
+#include "tt/core/rest.hpp"
 
 namespace tt::planner {
 
 struct PlannerOptions {
   planning::RunnerOptions runner{};
   double rig_timeout{0.5};        ///< no RigState for this long (steady clock) aborts a goal [s]
+  RestThresholds rest{};  ///< a goal is accepted only from rest
   double progress_period{0.1};    ///< GoalStatus progress updates [s]
   double resend_period{0.1};      ///< sim time: a setpoint whose state has not come back is sent again [s]
   double stall_timeout{5.0};      ///< sim time: no state for the outstanding setpoint this long aborts [s]

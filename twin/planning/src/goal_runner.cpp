@@ -44,6 +44,7 @@ const char* to_string(GoalReason reason) {
     case GoalReason::tracking_error: return "tracking_error";
     case GoalReason::cancelled: return "cancelled";
     case GoalReason::internal: return "internal";
+    case GoalReason::rig_moving: return "rig_moving";
   }
   return "unknown";
 }

@@ -6,13 +6,14 @@
 
 namespace tt::msgs {
 
-/// True for a REJECTED status whose code says the loop is still coming up.
+/// True for a REJECTED status whose code says the loop is still coming up (or the platform still settling).
 [[nodiscard]] inline bool refused_until_ready(const tt::GoalStatus& status) noexcept {
   if (status.state() != tt::GOAL_STATE_REJECTED) return false;
   switch (status.reason_code()) {
     case tt::GOAL_REASON_NO_RIG:
     case tt::GOAL_REASON_RIG_DISABLED:
-    case tt::GOAL_REASON_NO_IK: return true;
+    case tt::GOAL_REASON_NO_IK:
+    case tt::GOAL_REASON_RIG_MOVING: return true;
     default: return false;
   }
 }

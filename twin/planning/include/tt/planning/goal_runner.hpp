@@ -52,6 +52,7 @@ enum class GoalReason {
   tracking_error,    ///< estimated centroid beyond the tracking bound
   cancelled,         ///< a client cancelled it
   internal,
+  rig_moving,        ///< the platform is not at rest yet (rest.hpp)
 };
 [[nodiscard]] const char* to_string(GoalReason reason);
 
