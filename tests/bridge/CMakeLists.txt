@@ -54,8 +54,8 @@ tt_warnings(tt_bridge_swap_test)
 add_test(NAME Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection
          COMMAND tt_bridge_swap_test --gtest_filter=Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection)
 set_tests_properties(Swap.BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection PROPERTIES LABELS unit)
-# Swap.Eq31BothPathsTrackTheSamePathAndAgree is disabled in swap_test.cpp (see there) and not registered.
-foreach(swap_test EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset
+foreach(swap_test Eq31BothPathsTrackTheSamePathAndAgree
+                  EmulatorKilledMidGoalAbortsTheGoalAndANewGoalSucceedsAfterReset
                   SpringBrokenMidGoalFaultsTheBridgeWhileMovingAndAbortsTheGoal)
   add_test(NAME Swap.${swap_test} COMMAND tt_bridge_swap_test --gtest_filter=Swap.${swap_test})
   set_tests_properties(Swap.${swap_test} PROPERTIES LABELS "dds;slow" FIXTURES_REQUIRED tt_bridge_shm TIMEOUT 120

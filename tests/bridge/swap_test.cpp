@@ -252,10 +252,12 @@ constexpr double kEstimateAgreementBound = 0.005;  // [m] estimate vs estimate a
                                                    // (quasi-static), 2.22 mm (model-based)
 constexpr std::size_t kSamplesMin = 500;           // of 1000 at 500 Hz over 2 s; worst 762 (tt-twin starved)
 
-// Disabled: in a clean-clone CI run on the quiet machine both paths scored 55.7 mm against their own truth
-// (the same offset on both: the scoring's reference, not the rigs), cause not found; 2 of 7 runs failed under
-// load before. Run it with --gtest_also_run_disabled_tests while the cause is looked for.
-TEST(Swap, DISABLED_Eq31BothPathsTrackTheSamePathAndAgree) {
+// In one clean-clone CI run both paths scored 55.7 mm against their own truth and the bridge's estimate 57 mm,
+// while each truth lay within 0.5 mm of the ellipse and the two truths agreed to 0.36 mm: tt-twin and
+// tt-rig-emulator stamped with a wall offset taken at start-up, and the freshly booted machine's clock was
+// being slewed (43 ms within seconds). They now convert each steady instant with the offset of the moment
+// (dds::wall_ns_of_steady).
+TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
   const Trace twin = run_eq31(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
   const Trace bridge = run_eq31(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
   ASSERT_EQ(twin.final_state, "succeeded") << twin.reason;

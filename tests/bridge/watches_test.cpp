@@ -77,6 +77,7 @@ TEST(Watches, RoundTripNeedsThreeSlowReadsOverItsTime) {
 TEST(Watches, StalenessCountsInTransducerCounts) {
   StalenessWatch w(2, 0.2);
   w.restart(0.8, 0);
+  for (int k = 1; k < StalenessWatch::kStaleReadsMin; ++k) EXPECT_FALSE(w.update(0.8, k * kMs));
   EXPECT_FALSE(w.update(0.8 + 0.4 * modbus_map::kLengthPerCount, 200 * kMs));  // the same count
   const auto f = w.update(0.8, 201 * kMs);
   ASSERT_TRUE(f);
@@ -87,6 +88,18 @@ TEST(Watches, StalenessCountsInTransducerCounts) {
   StalenessWatch off(0, 0.0);
   off.restart(0.8, 0);
   EXPECT_FALSE(off.update(0.8, 10'000 * kMs));
+}
+
+// Replies 14 ms late and more: few reads in the stale time. A still plant's count standing over 7 of them is
+// no frozen transducer; over as many reads as a live one dithers within, it is.
+TEST(Watches, StalenessNeedsEnoughReadsNotOnlyTime) {
+  StalenessWatch w(1, 0.2);
+  w.restart(0.8, 0);
+  for (int k = 1; k <= 8; ++k) EXPECT_FALSE(w.update(0.8, k * 28 * kMs));  // 224 ms, 8 reads
+  std::optional<tt::bridge::Fault> f;
+  for (int k = 9; k <= StalenessWatch::kStaleReadsMin && !f; ++k) f = w.update(0.8, k * 28 * kMs);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->cause, FaultCause::sensor_frozen);
 }
 
 TEST(Watches, ForceMismatchMustHoldForItsTimeAndAnUncheckedCycleResetsIt) {

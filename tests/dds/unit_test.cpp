@@ -74,6 +74,20 @@ TEST(WallClock, FollowsTheSystemClock) {
   EXPECT_FALSE(clock.set_sim_ns(5));
 }
 
+// Oracle: the wall clock read around the conversion of "now" on the steady clock brackets it, and a steady
+// instant later by d converts to a wall instant later by d (both within what two clock reads take).
+TEST(WallClock, ASteadyInstantConvertsToTheWallInstantItWas) {
+  const auto wall_before = tt::dds::wall_now_ns();
+  const auto converted = tt::dds::wall_ns_of_steady(tt::dds::steady_now_ns());
+  const auto wall_after = tt::dds::wall_now_ns();
+  EXPECT_GE(converted, wall_before);
+  EXPECT_LE(converted, wall_after);
+  const std::int64_t steady = tt::dds::steady_now_ns();
+  const std::int64_t d = 250'000'000;
+  EXPECT_NEAR(static_cast<double>(tt::dds::wall_ns_of_steady(steady + d) - tt::dds::wall_ns_of_steady(steady)),
+              static_cast<double>(d), 1e6);
+}
+
 TEST(WaitLoop, PeriodicTaskKeepsItsRate) {
   tt::dds::WaitLoop loop;
   int ticks = 0;

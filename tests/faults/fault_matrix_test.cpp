@@ -1,7 +1,8 @@
 // The fault matrix (issue 12 item 7) for the loop's own processes: tt-planner, tt-ik and tt-twin, each
 // SIGKILLed mid-goal and SIGSTOPped for 1 s mid-goal, in the main job's loop (sim time, servo twin, dynamic
 // IK, the deployment's timeouts: the twin's 0.2 s command timeout, the planner's 0.5 s rig timeout, tt-ik's
-// Health lease). The oracle is what the rig and the planner say on the topics, read by the test:
+// Health lease); and on the hardware path (bridge.json's processes, wall time), tt-bridge and
+// tt-rig-emulator the same way. The oracle is what the rig and the planner say on the topics, read by the test:
 //  - the rig ends faulted (or holding: a rig that holds after a stream ends at rest), never moving on;
 //  - no command is applied after the rig reported the fault (RigState.last_command_seq stands still);
 //  - the planner aborts the goal, with a reason (when the planner itself is the one that is gone, the rig alone
@@ -9,8 +10,10 @@
 //  - the detection times (fault to the rig's fault, fault to the planner's abort) are measured and printed;
 //  - then the operator's way back works: what was killed is started again, the rig reset and enabled, and the
 //    eq. 31 circle succeeds again (the planner would refuse it, rig_moving, while a platform the fault caught
-//    mid-motion still swings; the sim-time twin lets it settle as it faults). The time to acceptance is printed.
-// Each case its own DDS domain, 210..215 (label dds).
+//    mid-motion still swings; the sim-time twin lets it settle as it faults). The time to acceptance is printed;
+//  - with tt-bridge gone, the emulated controller's host watchdog must stop the plant: its truth
+//    (tt/twin/truth, the test rig's) shows the actuators at rest.
+// Each case its own DDS domain, 210..219, the bridge's on Modbus ports 15050..15053 (label dds).
 
 #include <gtest/gtest.h>
 
@@ -34,6 +37,7 @@
 #include "tt/msgs/GoalStatusPubSubTypes.h"
 #include "tt/msgs/RigControlPubSubTypes.h"
 #include "tt/msgs/RigStatePubSubTypes.h"
+#include "tt/msgs/TwinTruthPubSubTypes.h"
 #include "tt/msgs/goal_refusal.hpp"
 #include "tt/msgs/topics.hpp"
 
@@ -43,21 +47,33 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using tt::test::ChildProcess;
 
-enum class Victim { planner, ik, twin };
+enum class Rig { twin, bridge };
+enum class Victim { planner, ik, twin, bridge, emulator };
 enum class Fault { kill, stop_1s };
 
-const char* name(Victim v) { return v == Victim::planner ? "tt-planner" : v == Victim::ik ? "tt-ik" : "tt-twin"; }
+const char* name(Victim v) {
+  switch (v) {
+    case Victim::planner: return "tt-planner";
+    case Victim::ik: return "tt-ik";
+    case Victim::twin: return "tt-twin";
+    case Victim::bridge: return "tt-bridge";
+    case Victim::emulator: return "tt-rig-emulator";
+  }
+  return "?";
+}
 const char* name(Fault f) { return f == Fault::kill ? "SIGKILL" : "SIGSTOP 1 s"; }
 
 double seconds_since(Clock::time_point t0, Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); }
 
 class FaultMatrix : public ::testing::Test {
  protected:
-  void start(int domain) {
+  void start(int domain, Rig rig) {
+    rig_ = rig;
+    modbus_port_ = 15050 + (domain - 216);
     env_ = {{"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
             {"TT_DDS_PROFILE", "tt_local"},
             {"TT_DOMAIN_ID", std::to_string(domain)},
-            {"TT_TIME_BASE", "sim"},
+            {"TT_TIME_BASE", rig == Rig::twin ? "sim" : "wall"},
             {"TT_MECHANISM_FILE", TT_MECHANISM_FILE}};
     participant_ = std::make_unique<tt::dds::Participant>(
         tt::dds::DdsOptions{.profile_file = TT_LOCAL_PROFILE, .profile = "tt_local", .domain_id = domain},
@@ -66,6 +82,7 @@ class FaultMatrix : public ::testing::Test {
     statuses_.emplace(*participant_, std::string(tt::topics::kGoalStatus));
     goals_.emplace(*participant_, std::string(tt::topics::kGoal));
     control_.emplace(*participant_, std::string(tt::topics::kRigControl));
+    truths_.emplace(*participant_, std::string(tt::topics::kTwinTruth));
     loop_.emplace();
     loop_->on_data(*states_, [this] {
       states_->take_all([this](const tt::RigState& s, const auto&) {
@@ -80,6 +97,9 @@ class FaultMatrix : public ::testing::Test {
         last_state_at_ = now;
       });
     });
+    loop_->on_data(*truths_, [this] {
+      truths_->take_all([this](const tt::TwinTruth& t, const auto&) { last_truth_ = t; });
+    });
     loop_->on_data(*statuses_, [this] {
       statuses_->take_all([this](const tt::GoalStatus& s, const auto&) {
         if (s.goal_id() != goal_id_) return;
@@ -87,15 +107,59 @@ class FaultMatrix : public ::testing::Test {
         if (s.state() == tt::GOAL_STATE_ABORTED && !aborted_at_) aborted_at_ = Clock::now();
       });
     });
-    // The main job's processes with the deployment's defaults; the rig starts enabled.
-    for (Victim v : {Victim::twin, Victim::ik, Victim::planner}) respawn(v);
+    // The deployments' processes with their options (main-job.json, bridge.json); the rig starts enabled.
+    if (rig == Rig::twin) respawn(Victim::twin);
+    else for (Victim v : {Victim::emulator, Victim::bridge}) respawn(v);
+    for (Victim v : {Victim::ik, Victim::planner}) respawn(v);
+    if (rig == Rig::bridge)
+      ASSERT_TRUE(until_mode(tt::RIG_REQUEST_ENABLE, tt::RIG_MODE_ENABLED)) << "the bridge did not enable\n" << logs();
   }
 
   void respawn(Victim v) {
     const std::string again = process_(v) ? "-restarted" : "";
-    if (v == Victim::twin) twin_ = spawn("twin" + again, {TT_TWIN, "--actuator", "servo", "--start", "0,0,0.5", "--enabled"});
-    if (v == Victim::ik) ik_ = spawn("ik" + again, {TT_IK, "--mode", "dynamic"});
-    if (v == Victim::planner) planner_ = spawn("planner" + again, {TT_PLANNER});
+    const std::string port = std::to_string(modbus_port_);
+    switch (v) {
+      case Victim::twin:
+        twin_ = spawn("twin" + again, {TT_TWIN, "--actuator", "servo", "--start", "0,0,0.5", "--enabled"});
+        break;
+      case Victim::ik: ik_ = spawn("ik" + again, {TT_IK, "--mode", "dynamic"}); break;
+      case Victim::planner: planner_ = spawn("planner" + again, {TT_PLANNER}); break;
+      case Victim::emulator:
+        emulator_ = spawn("emulator" + again, {TT_RIG_EMULATOR, "--port", port, "--start", "0,0,0.5",
+                                               "--following-error", "0.05", "--realtime", "20"});
+        break;
+      case Victim::bridge:
+        bridge_ = spawn("bridge" + again, {TT_BRIDGE, "--controller", "127.0.0.1:" + port, "--heartbeat-timeout",
+                                           "0.25", "--realtime", "10"});
+        break;
+    }
+  }
+
+  void request(tt::RigRequest r, const char* why) {
+    tt::RigControl c;
+    c.request(r);
+    c.reason(why);
+    c.header().writer_id("fault-matrix-test");
+    control_->write(c);
+  }
+
+  // A restarted process is found by discovery a moment later, and until then what is written to it goes to
+  // the dead one's stale match: the request is sent again until the rig's state shows it (requests are
+  // idempotent).
+  bool until_mode(tt::RigRequest r, tt::RigMode mode) {
+    if (!control_->wait_for_readers(1, 20s)) return false;
+    for (int i = 0; i < 40; ++i) {
+      request(r, "fault matrix");
+      if (loop_->run_until([&] { return last_state_ && last_state_->mode() == mode; }, 500ms)) return true;
+    }
+    return false;
+  }
+
+  std::vector<ChildProcess*> processes() {
+    std::vector<ChildProcess*> all;
+    for (auto* child : {&planner_, &ik_, &twin_, &bridge_, &emulator_})
+      if (*child) all.push_back(child->get());
+    return all;
   }
 
   std::unique_ptr<ChildProcess> spawn(const std::string& what, std::vector<std::string> args) {
@@ -107,19 +171,21 @@ class FaultMatrix : public ::testing::Test {
   void TearDown() override { stop_all(); }
 
   void stop_all() {
-    for (auto* child : {&planner_, &ik_, &twin_})
-      if (*child) (*child)->signal(SIGCONT);
+    for (ChildProcess* child : processes()) child->signal(SIGCONT);
     loop_.reset();
     states_.reset();
     statuses_.reset();
     goals_.reset();
     control_.reset();
+    truths_.reset();
     participant_.reset();
-    for (auto* child : {&planner_, &ik_, &twin_})
-      if (*child) (*child)->stop();
+    for (ChildProcess* child : processes()) child->stop();
     planner_.reset();
     ik_.reset();
     twin_.reset();
+    bridge_.reset();
+    emulator_.reset();
+    last_truth_.reset();
     status_.reset();
     last_state_.reset();
     last_state_at_.reset();
@@ -130,11 +196,23 @@ class FaultMatrix : public ::testing::Test {
     applied_after_fault_ = false;
   }
 
-  std::unique_ptr<ChildProcess>& process_(Victim v) { return v == Victim::planner ? planner_ : v == Victim::ik ? ik_ : twin_; }
+  std::unique_ptr<ChildProcess>& process_(Victim v) {
+    switch (v) {
+      case Victim::planner: return planner_;
+      case Victim::ik: return ik_;
+      case Victim::twin: return twin_;
+      case Victim::bridge: return bridge_;
+      case Victim::emulator: return emulator_;
+    }
+    return twin_;
+  }
   ChildProcess& process(Victim v) { return *process_(v); }
 
-  std::string logs() const {
-    return "--- tt-planner\n" + planner_->output() + "--- tt-ik\n" + ik_->output() + "--- tt-twin\n" + twin_->output();
+  std::string logs() {
+    std::string out;
+    for (Victim v : {Victim::planner, Victim::ik, Victim::twin, Victim::bridge, Victim::emulator})
+      if (process_(v)) out += std::string("--- ") + name(v) + "\n" + process_(v)->output();
+    return out;
   }
 
   /// Sends the eq. 31 circle (30 periods: longer than any case) until the planner takes it, and runs it to
@@ -181,13 +259,16 @@ class FaultMatrix : public ::testing::Test {
   }
 
   void run_case(int domain, Victim victim, Fault fault) {
+    const Rig rig = victim == Victim::bridge || victim == Victim::emulator ? Rig::bridge : Rig::twin;
     // The loop must be mid-goal and sound when the fault is injected. Ending or faulting before that fails the
     // test, unless the test saw a cause outside the project meanwhile: the kernel dropped UDP datagrams, or one
     // of the processes waited longer than the rig's command timeout (0.2 s) for a CPU. Then, once, the case is
     // run again, saying so (`RETRY:`).
     for (int attempt = 1;; ++attempt) {
-      start(domain);
-      const tt::test::ExternalCause cause({twin_->pid(), ik_->pid(), planner_->pid(), ::getpid()});
+      ASSERT_NO_FATAL_FAILURE(start(domain, rig));
+      std::vector<pid_t> pids{::getpid()};
+      for (ChildProcess* child : processes()) pids.push_back(child->pid());
+      const tt::test::ExternalCause cause(pids);
       std::string early;
       ASSERT_NO_FATAL_FAILURE(start_goal(early));
       if (early.empty()) break;
@@ -209,7 +290,7 @@ class FaultMatrix : public ::testing::Test {
     }
     // Long enough for every timeout on the way (rig 0.2 s, planner 0.5 s, tt-ik's Health 3 x 2 s) and then some.
     const bool planner_gone = victim == Victim::planner && fault == Fault::kill;
-    const bool rig_gone = victim == Victim::twin && fault == Fault::kill;
+    const bool rig_gone = (victim == Victim::twin || victim == Victim::bridge) && fault == Fault::kill;
     loop_->run_until([&] { return (planner_gone || aborted_at_) && (rig_gone || fault_seen_); }, 10s);
     // Anything the rig applies or moves on late shows in the next second.
     const std::optional<tt::RigState> settled = last_state_;
@@ -256,30 +337,22 @@ class FaultMatrix : public ::testing::Test {
     if (planner_gone) {
       ASSERT_TRUE(fault_seen_) << "with the planner gone the rig must catch the stopped stream\n" << logs();
     }
+    if (victim == Victim::bridge) {
+      // Nothing drives the controller any more (killed) or for a second (stopped): its host watchdog (0.1 s)
+      // must have held the axes. The test rig's truth says whether the actuators stand.
+      ASSERT_TRUE(last_truth_) << "no truth from the emulator\n" << logs();
+      double rate = 0.0;
+      for (double r : last_truth_->actuator_length_rate()) rate = std::max(rate, std::abs(r));
+      std::printf("FAULT MATRIX: %s %s: the plant's fastest actuator %.2g m/s afterwards\n", name(victim), name(fault), rate);
+      EXPECT_LT(rate, 0.01) << "the controller kept moving the plant without its host\n" << logs();
+    }
     ASSERT_NO_FATAL_FAILURE(recover(victim, fault));
-  }
-
-  void request(tt::RigRequest r, const char* why) {
-    tt::RigControl c;
-    c.request(r);
-    c.reason(why);
-    c.header().writer_id("fault-matrix-test");
-    control_->write(c);
   }
 
   // The operator's way back after the fault.
   void recover(Victim victim, Fault fault) {
     const auto t0 = Clock::now();
     if (fault == Fault::kill) respawn(victim);
-    // A restarted process is found by discovery a moment later, and until then what is written to it goes to
-    // the dead one's stale match: each request is sent again until the rig's state shows it (both are idempotent).
-    const auto until_mode = [this](tt::RigRequest r, tt::RigMode mode) {
-      for (int i = 0; i < 40; ++i) {
-        request(r, "fault matrix: recovery");
-        if (loop_->run_until([&] { return last_state_ && last_state_->mode() == mode; }, 500ms)) return true;
-      }
-      return false;
-    };
     ASSERT_TRUE(until_mode(tt::RIG_REQUEST_RESET, tt::RIG_MODE_DISABLED)) << "the rig did not reset\n" << logs();
     ASSERT_TRUE(until_mode(tt::RIG_REQUEST_ENABLE, tt::RIG_MODE_ENABLED)) << "the rig did not enable\n" << logs();
 
@@ -290,8 +363,8 @@ class FaultMatrix : public ::testing::Test {
     goal.period(1.0);
     goal.number_of_periods(2);
     goal.centre_xy({0.0, 0.0});
-    // The platform a stopped stream caught at full speed settles with a time constant of seconds (measured 2-15
-    // s until rest here): a minute is several times that.
+    // A platform a stopped stream caught at full speed settles over tens of seconds (the sim-time twin at once,
+    // the emulator in wall time): 60 s is several times what it took here.
     const auto give_up = Clock::now() + 60s;
     std::optional<Clock::time_point> first_moving;
     for (int sent = 1;; ++sent) {
@@ -329,12 +402,16 @@ class FaultMatrix : public ::testing::Test {
   }
 
   std::map<std::string, std::string> env_;
-  std::unique_ptr<ChildProcess> twin_, ik_, planner_;
+  std::unique_ptr<ChildProcess> twin_, ik_, planner_, bridge_, emulator_;
+  Rig rig_{Rig::twin};
+  int modbus_port_{0};
   std::unique_ptr<tt::dds::Participant> participant_;
   std::optional<tt::dds::Reader<tt::RigStatePubSubType>> states_;
   std::optional<tt::dds::Reader<tt::GoalStatusPubSubType>> statuses_;
   std::optional<tt::dds::Writer<tt::GoalPubSubType>> goals_;
   std::optional<tt::dds::Writer<tt::RigControlPubSubType>> control_;
+  std::optional<tt::dds::Reader<tt::TwinTruthPubSubType>> truths_;
+  std::optional<tt::TwinTruth> last_truth_;
   std::optional<tt::dds::WaitLoop> loop_;
   std::string goal_id_;
   std::optional<tt::GoalStatus> status_;
@@ -351,5 +428,9 @@ TEST_F(FaultMatrix, IkKilledMidGoal) { run_case(212, Victim::ik, Fault::kill); }
 TEST_F(FaultMatrix, IkStoppedOneSecondMidGoal) { run_case(213, Victim::ik, Fault::stop_1s); }
 TEST_F(FaultMatrix, TwinKilledMidGoal) { run_case(214, Victim::twin, Fault::kill); }
 TEST_F(FaultMatrix, TwinStoppedOneSecondMidGoal) { run_case(215, Victim::twin, Fault::stop_1s); }
+TEST_F(FaultMatrix, BridgeKilledMidGoal) { run_case(216, Victim::bridge, Fault::kill); }
+TEST_F(FaultMatrix, BridgeStoppedOneSecondMidGoal) { run_case(217, Victim::bridge, Fault::stop_1s); }
+TEST_F(FaultMatrix, EmulatorKilledMidGoal) { run_case(218, Victim::emulator, Fault::kill); }
+TEST_F(FaultMatrix, EmulatorStoppedOneSecondMidGoal) { run_case(219, Victim::emulator, Fault::stop_1s); }
 
 }  // namespace

@@ -395,8 +395,9 @@ TEST(TwinProcess, EstopHoldsWhereTheRigStoodAndRefusesCommandsUntilReset) {
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ESTOP));
   EXPECT_TRUE(twin.state->fault_flags() & tt::RIG_FAULT_ESTOP);
   EXPECT_EQ(twin.state->last_command_seq(), last);
-  // Sim time: the twin integrated the held plant's settling as it left ENABLED, so its clock is ahead of the
-  // last command by that settling (at most its 60 s cap), and the platform is at rest.
+  // Sim time: the twin reports the e-stop at once, then integrates the held plant's settling, so its next
+  // state is ahead of the last command by that settling (at most its 60 s cap), with the platform at rest.
+  ASSERT_TRUE(twin.wait_state([&](const tt::RigState& s) { return s.header().stamp_ns() > to_ns(t_stop); }, 3s));
   const double t_settled = static_cast<double>(twin.state->header().stamp_ns()) * 1e-9;
   EXPECT_GT(t_settled, t_stop);
   EXPECT_LE(t_settled, t_stop + 60.0 + 1e-9);

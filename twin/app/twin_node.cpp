@@ -172,7 +172,7 @@ class TwinNode {
   // that integration time stands for (the integrator runs on the steady clock from start-up).
   [[nodiscard]] std::int64_t now_ns() const {
     const auto t_ns = static_cast<std::int64_t>(std::llround(simulator_.state().t * 1e9));
-    return sim_time() ? t_ns : wall_start_ns_ + t_ns;
+    return sim_time() ? t_ns : dds::wall_ns_of_steady(steady_start_ns_ + t_ns);
   }
 
   [[nodiscard]] const ActuatorLimits& limits() const { return options_.model.mechanism.actuator; }
@@ -207,6 +207,7 @@ class TwinNode {
   void settle_held_plant() {
     if (!sim_time() || settling_) return;
     settling_ = true;
+    publish_state();  // the fault or the request's answer first: peers see it before the settling is computed
     constexpr double kSettleMax = 60.0;  // [s] of rig time; the slowest settling seen took about 20 s
     constexpr RestThresholds kRest{1e-3, 1e-2};
     const double t0 = simulator_.state().t;
@@ -483,7 +484,6 @@ class TwinNode {
   std::int64_t last_command_steady_ns_{0};
   // Wall time: integration time 0 is this instant.
   std::int64_t steady_start_ns_{dds::steady_now_ns()};
-  std::int64_t wall_start_ns_{dds::wall_now_ns()};
   bool clamped_{false};
   bool settling_{false};
   std::uint64_t clamp_count_{0};

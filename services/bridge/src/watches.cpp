@@ -80,6 +80,7 @@ std::optional<Fault> RoundTripWatch::update(double round_trip_s, std::int64_t st
 void StalenessWatch::restart(double length, std::int64_t steady_ns) {
   counts_previous_ = counts(length);
   changed_ns_ = steady_ns;
+  reads_unchanged_ = 0;
 }
 
 std::optional<Fault> StalenessWatch::update(double length, std::int64_t steady_ns) {
@@ -88,7 +89,12 @@ std::optional<Fault> StalenessWatch::update(double length, std::int64_t steady_n
     restart(length, steady_ns);
     return std::nullopt;
   }
-  if (!(stale_s_ > 0) || seconds(steady_ns - changed_ns_) <= stale_s_) return std::nullopt;
+  ++reads_unchanged_;
+  // A transducer's noise moves its count within a few reads; over a handful of slow reads (replies late by
+  // 14 ms: 7 in 0.2 s) a still plant's count can stand, and was once taken for a frozen transducer before the
+  // late replies' own fault. So the stale time must also hold as many reads.
+  if (!(stale_s_ > 0) || seconds(steady_ns - changed_ns_) <= stale_s_ || reads_unchanged_ < kStaleReadsMin)
+    return std::nullopt;
   return Fault{FaultCause::sensor_frozen, axis_, tt::RIG_FAULT_CONTROLLER,
                fmt::format("axis {} length transducer frozen (unchanged for more than {} s)", axis_, stale_s_)};
 }

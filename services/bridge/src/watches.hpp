@@ -65,12 +65,17 @@ class RoundTripWatch {
 };
 
 /// One axis's length transducer: a live one dithers in its last count, so a length bit-identical (in counts)
-/// for longer than `stale_s` is frozen. `stale_s` 0: off.
+/// for longer than `stale_s`, over at least kStaleReadsMin reads, is frozen. `stale_s` 0: off.
 class StalenessWatch {
  public:
+  /// Unchanged reads it takes besides the stale time (at the controller's 1 kHz, 0.2 s is 100-200 reads).
+  static constexpr int kStaleReadsMin = 20;
   StalenessWatch(int axis, double stale_s) : axis_(axis), stale_s_(stale_s) {}
   void restart(double length, std::int64_t steady_ns);
-  void reset(std::int64_t steady_ns) { changed_ns_ = steady_ns; }
+  void reset(std::int64_t steady_ns) {
+    changed_ns_ = steady_ns;
+    reads_unchanged_ = 0;
+  }
   [[nodiscard]] std::optional<Fault> update(double length, std::int64_t steady_ns);
 
  private:
@@ -78,6 +83,7 @@ class StalenessWatch {
   double stale_s_;
   std::int32_t counts_previous_{0};
   std::int64_t changed_ns_{0};
+  int reads_unchanged_{0};
 };
 
 /// The measured forces against what the described mechanism needs, over `bound` for `time_s` (moving and at

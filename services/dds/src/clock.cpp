@@ -16,6 +16,11 @@ std::int64_t steady_now_ns() noexcept {
       .count();
 }
 
+std::int64_t wall_ns_of_steady(std::int64_t steady_ns) noexcept {
+  const std::int64_t wall = wall_now_ns();
+  return steady_ns + (wall - steady_now_ns());
+}
+
 TimeBase parse_time_base(std::string_view text) {
   if (text == "wall") return TimeBase::wall;
   if (text == "sim") return TimeBase::sim;

@@ -107,15 +107,14 @@ int main(int argc, char** argv) {
     if (truth_rate > 0) {
       truth = std::make_unique<tt::rig_emulator::TruthPublisher>(ctx.dds, controller.model);
       // The step's instant on the steady clock, as a wall-clock stamp (the run's time base for the hardware path).
-      const std::int64_t wall_minus_steady = tt::dds::wall_now_ns() - tt::dds::steady_now_ns();
       const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(1e9 / truth_rate)));
-      server.on_step = [&truth, wall_minus_steady, period, next = std::chrono::steady_clock::time_point{}](
+      server.on_step = [&truth, period, next = std::chrono::steady_clock::time_point{}](
                            std::chrono::steady_clock::time_point at, const tt::dynamics::Sample& sample) mutable {
         if (at < next) return;
         next = at + period;
         const std::int64_t steady_ns =
             std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count();
-        truth->push(steady_ns + wall_minus_steady, sample);
+        truth->push(tt::dds::wall_ns_of_steady(steady_ns), sample);
       };
       ctx.log->info("publishing the emulated plant's true state on tt/twin/truth at {} Hz as '{}' (domain {}): a "
                     "test rig's truth for scoring, never read by the control path",

@@ -11,6 +11,11 @@ namespace tt::dds {
 [[nodiscard]] std::int64_t wall_now_ns() noexcept;
 /// ns of the steady clock: for timeouts and rates only, never written into a sample.
 [[nodiscard]] std::int64_t steady_now_ns() noexcept;
+/// The wall-clock instant of a steady-clock instant, by the two clocks' offset now, for a process that keeps
+/// time on the steady clock (an integrator) but stamps on the wall clock like everyone else. An offset taken
+/// once at start-up drifts from the wall clock whenever NTP slews or steps it: by 43 ms within seconds in one
+/// CI run on a freshly booted machine, which put every wall-time TwinTruth that far off the planner's stamps.
+[[nodiscard]] std::int64_t wall_ns_of_steady(std::int64_t steady_ns) noexcept;
 
 enum class TimeBase {
   wall,  ///< real time, the default of a deployment
