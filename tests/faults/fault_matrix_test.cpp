@@ -68,7 +68,6 @@ double seconds_since(Clock::time_point t0, Clock::time_point t) { return std::ch
 class FaultMatrix : public ::testing::Test {
  protected:
   void start(int domain, Rig rig) {
-    rig_ = rig;
     modbus_port_ = 15050 + (domain - 216);
     env_ = {{"TT_DDS_PROFILE_FILE", TT_LOCAL_PROFILE},
             {"TT_DDS_PROFILE", "tt_local"},
@@ -403,7 +402,6 @@ class FaultMatrix : public ::testing::Test {
 
   std::map<std::string, std::string> env_;
   std::unique_ptr<ChildProcess> twin_, ik_, planner_, bridge_, emulator_;
-  Rig rig_{Rig::twin};
   int modbus_port_{0};
   std::unique_ptr<tt::dds::Participant> participant_;
   std::optional<tt::dds::Reader<tt::RigStatePubSubType>> states_;

@@ -201,14 +201,14 @@ class TwinNode {
   // hold caught mid-motion would stand still mid-swing until the next command: the goal after a reset would
   // start from a platform moving as fast as when the fault came, its actuators stopping dead then (cable
   // slack, or a tracking abort from the sway; seen after a cut link). A physical rig settles while the
-  // operator reacts, over seconds on these lightly damped springs; the sim-time twin integrates that settling
+  // operator reacts, over tens of seconds on these lightly damped springs; the sim-time twin integrates that settling
   // at once, so its clock jumps ahead by it. Rest here is well inside the planner's (tt/core/rest.hpp), so a
   // goal after the reset is accepted at once. (In wall time the plant settles as the clock runs.)
   void settle_held_plant() {
     if (!sim_time() || settling_) return;
     settling_ = true;
     publish_state();  // the fault or the request's answer first: peers see it before the settling is computed
-    constexpr double kSettleMax = 60.0;  // [s] of rig time; the slowest settling seen took about 20 s
+    constexpr double kSettleMax = 60.0;  // [s] of rig time; the slowest settling seen took 37 s
     constexpr RestThresholds kRest{1e-3, 1e-2};
     const double t0 = simulator_.state().t;
     for (double t = t0; t < t0 + kSettleMax;) {
