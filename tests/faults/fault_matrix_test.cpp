@@ -107,11 +107,15 @@ class FaultMatrix : public ::testing::Test {
       });
     });
     // The deployments' processes with their options (main-job.json, bridge.json); the rig starts enabled.
-    if (rig == Rig::twin) respawn(Victim::twin);
-    else for (Victim v : {Victim::emulator, Victim::bridge}) respawn(v);
+    if (rig == Rig::twin) {
+      respawn(Victim::twin);
+    } else {
+      for (Victim v : {Victim::emulator, Victim::bridge}) respawn(v);
+    }
     for (Victim v : {Victim::ik, Victim::planner}) respawn(v);
-    if (rig == Rig::bridge)
+    if (rig == Rig::bridge) {
       ASSERT_TRUE(until_mode(tt::RIG_REQUEST_ENABLE, tt::RIG_MODE_ENABLED)) << "the bridge did not enable\n" << logs();
+    }
   }
 
   void respawn(Victim v) {
