@@ -65,6 +65,18 @@ const char* name(Fault f) { return f == Fault::kill ? "SIGKILL" : "SIGSTOP 1 s";
 
 double seconds_since(Clock::time_point t0, Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); }
 
+// The paper's eq. 31 circle (1 Hz, radii 0.2 and 0.1 m, height 0.4 m) for `periods` periods.
+tt::Goal eq31(unsigned periods) {
+  tt::Goal goal;
+  goal.kind(tt::GOAL_KIND_CIRCLE_EQ31);
+  goal.radii({0.2, 0.1});
+  goal.height(0.4);
+  goal.period(1.0);
+  goal.number_of_periods(periods);
+  goal.centre_xy({0.0, 0.0});
+  return goal;
+}
+
 class FaultMatrix : public ::testing::Test {
  protected:
   void start(int domain, Rig rig) {
@@ -221,15 +233,9 @@ class FaultMatrix : public ::testing::Test {
   /// Sends the eq. 31 circle (30 periods: longer than any case) until the planner takes it, and runs it to
   /// mid-goal. `early` says why not when the goal ended or the rig faulted before that.
   void start_goal(std::string& early) {
-    tt::Goal goal;
+    tt::Goal goal = eq31(30);
     goal_id_ = "fault-matrix-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name());
     goal.goal_id(goal_id_);
-    goal.kind(tt::GOAL_KIND_CIRCLE_EQ31);
-    goal.radii({0.2, 0.1});
-    goal.height(0.4);
-    goal.period(1.0);
-    goal.number_of_periods(30);
-    goal.centre_xy({0.0, 0.0});
     ASSERT_TRUE(goals_->wait_for_readers(1, 20s)) << logs();
     const auto give_up = Clock::now() + 30s;
     for (;;) {
@@ -359,13 +365,7 @@ class FaultMatrix : public ::testing::Test {
     ASSERT_TRUE(until_mode(tt::RIG_REQUEST_RESET, tt::RIG_MODE_DISABLED)) << "the rig did not reset\n" << logs();
     ASSERT_TRUE(until_mode(tt::RIG_REQUEST_ENABLE, tt::RIG_MODE_ENABLED)) << "the rig did not enable\n" << logs();
 
-    tt::Goal goal;
-    goal.kind(tt::GOAL_KIND_CIRCLE_EQ31);
-    goal.radii({0.2, 0.1});
-    goal.height(0.4);
-    goal.period(1.0);
-    goal.number_of_periods(2);
-    goal.centre_xy({0.0, 0.0});
+    tt::Goal goal = eq31(2);
     // A platform a stopped stream caught at full speed settles over tens of seconds (the sim-time twin at once,
     // the emulator in wall time): 60 s is several times what it took here.
     const auto give_up = Clock::now() + 60s;
