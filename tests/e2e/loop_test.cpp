@@ -89,15 +89,16 @@ class ControlLoop : public ::testing::Test {
   void send_goal(tt::Goal goal, bool retry_disabled = true) {
     goal_id_ = goal.goal_id();
     setpoints_seen_ = 0;
-    // A minute: several times the longest settling of a platform a fault caught at full speed (rig_moving).
-    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    // Not rig_moving: the sim-time twin settles a held plant as it faults, so a goal after the reset must be
+    // accepted at once; a refusal for motion fails here instead of being sent again.
+    const auto give_up = std::chrono::steady_clock::now() + 10s;
     while (std::chrono::steady_clock::now() < give_up) {
       last_status_.reset();
       goals_->write(goal);
       if (!loop_->run_until([this] { return last_status_.has_value(); }, 5s)) return;
       const tt::GoalReason why = last_status_->reason_code();
       const bool not_ready = why == tt::GOAL_REASON_NO_RIG || why == tt::GOAL_REASON_NO_IK ||
-                             why == tt::GOAL_REASON_RIG_MOVING || (retry_disabled && why == tt::GOAL_REASON_RIG_DISABLED);
+                             (retry_disabled && why == tt::GOAL_REASON_RIG_DISABLED);
       if (last_status_->state() != tt::GOAL_STATE_REJECTED || !not_ready) return;
       loop_->run_until([] { return false; }, 200ms);
     }

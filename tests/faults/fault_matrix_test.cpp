@@ -402,6 +402,11 @@ class FaultMatrix : public ::testing::Test {
                 status_->state() == tt::GOAL_STATE_SUCCEEDED ? "succeeded" : "did not succeed",
                 status_->reason().empty() ? "" : ": ", status_->reason().c_str());
     EXPECT_EQ(status_->state(), tt::GOAL_STATE_SUCCEEDED) << status_->reason() << "\n" << logs();
+    // The sim-time twin settles the held plant as it faults: the planner must not have refused for motion.
+    // (The emulator's plant settles in wall time; its rows wait for it.)
+    if (victim != Victim::bridge && victim != Victim::emulator) {
+      EXPECT_FALSE(first_moving) << "the planner refused the goal as rig_moving after the twin's fault";
+    }
   }
 
   std::map<std::string, std::string> env_;
