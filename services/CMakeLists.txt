@@ -1,5 +1,4 @@
 add_subdirectory(cli)
-add_subdirectory(rig_safety)
 add_subdirectory(dds)
 add_subdirectory(convert)
 add_subdirectory(planner)

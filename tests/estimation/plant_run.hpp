@@ -73,7 +73,7 @@ inline feedforward::FeedForwardModel feedforward_model(Rig rig) {
   return model;
 }
 
-inline dynamics::Model plant_model(Rig rig, const feedforward::FeedForwardModel& ff) {
+inline dynamics::Model plant_model(Rig, const feedforward::FeedForwardModel& ff) {
   dynamics::Model twin;
   twin.mechanism = ff.mechanism;
   twin.actuator = ff.actuator;  // the plant the feed-forward inverts

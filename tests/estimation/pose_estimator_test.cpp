@@ -202,6 +202,29 @@ TEST(PoseEstimator, AtRestWithNoiseStaysAtForwardStatics) {
   EXPECT_LT(error_max, 2e-4);
 }
 
+// The filter's dynamics do not depend on the time origin, so neither may its convergence (it once held a
+// negative instant for "not yet settled" and never converged on samples before t = 0).
+TEST(PoseEstimator, ConvergesWhateverTheTimeOrigin) {
+  const dynamics::Model plant = loaded_servo();
+  const std::vector<PlantSample> run = at_rest(plant, Vec3(0.08, -0.05, 0.45), kSensorNoise, 2.0);
+  const EstimatorModel model = oracle::estimator_model(Rig::servo, plant, kSensorNoise);
+  std::vector<int> first_dynamic;
+  for (const double origin : {0.0, -10.0, -1.0, 1e4}) {
+    EstimatorState state;
+    int index = -1;
+    for (int k = 0; k < static_cast<int>(run.size()) && index < 0; ++k) {
+      Measurement m = run[k].measurement;
+      m.t += origin;
+      if (update(model, state, m).kind == EstimateKind::dynamic) index = k;
+    }
+    first_dynamic.push_back(index);
+  }
+  ASSERT_GT(first_dynamic[0], 0) << "the filter never converged on a plant at rest";
+  // One sample either way: the hold time is compared on instants rounded differently at each origin.
+  for (std::size_t i = 1; i < first_dynamic.size(); ++i)
+    EXPECT_NEAR(first_dynamic[i], first_dynamic[0], 1) << "time origin " << i;
+}
+
 TEST(PoseEstimator, NonFiniteInputFallsBackFlagged) {
   const std::vector<PlantSample> run = oracle::run_plant(Rig::servo, feedforward::paper_eq32_path(), kSensorNoise, 3.0);
   const dynamics::Model plant = oracle::plant_model(Rig::servo, oracle::feedforward_model(Rig::servo));

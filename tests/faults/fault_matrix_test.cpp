@@ -438,12 +438,9 @@ TEST_F(FaultMatrix, TwinStoppedOneSecondMidGoal) { run_case(215, Victim::twin, F
 TEST_F(FaultMatrix, BridgeKilledMidGoal) { run_case(216, Victim::bridge, Fault::kill); }
 TEST_F(FaultMatrix, BridgeStoppedOneSecondMidGoal) { run_case(217, Victim::bridge, Fault::stop_1s); }
 TEST_F(FaultMatrix, EmulatorKilledMidGoal) { run_case(218, Victim::emulator, Fault::kill); }
-// Disabled: in 1 of 7 runs (a clean-clone CI run, 2026-12-20) the planner accepted the recovery goal at once
-// and it aborted on "measured forces disagree with the feed-forward while moving by 40.5 N": the emulator's
-// plant, frozen by SIGSTOP, swings on after SIGCONT, while the bridge's estimate restarts after the gap from the
-// quasi-static one, whose velocity is 0 by construction, so the planner's rest check (tt/core/rest.hpp) read it
-// as rest. The fix is a rest check that knows when the velocity is not estimated; until then this row is run by
-// hand: --gtest_also_run_disabled_tests.
-TEST_F(FaultMatrix, DISABLED_EmulatorStoppedOneSecondMidGoal) { run_case(219, Victim::emulator, Fault::stop_1s); }
+// The emulator's plant, frozen by SIGSTOP, swings on after SIGCONT, while the bridge's estimator restarts after
+// the gap and reports the quasi-static pose (velocity 0 by construction) until it converges: the planner must
+// not read that as rest (it once did, in 1 of 7 runs, and the recovery goal aborted on a 40.5 N force mismatch).
+TEST_F(FaultMatrix, EmulatorStoppedOneSecondMidGoal) { run_case(219, Victim::emulator, Fault::stop_1s); }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // tt-planner as a real process over the `local` profile, in wall time, each test in a DDS domain of its own
-// (171..175, 178): it accepts a goal only while an IK service reports RUNNING on tt/health, names what is missing when
+// (171..175, 177, 178): it accepts a goal only while an IK service reports RUNNING on tt/health, names what is missing when
 // it refuses one, and aborts a running goal when the IK service is lost. The test plays the rig: a RigDescription
 // and a RigState every 20 ms, enabled, at rest at the home centroid, whatever the setpoints say (so a goal
 // aborted here was aborted for the IK service, never for the rig). tt-ik is the real process, or, where the test
@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -92,7 +93,9 @@ class PlannerIkGate : public ::testing::Test {
       s.header().stamp_ns(tt::dds::wall_now_ns());
       s.mode(tt::RIG_MODE_ENABLED);
       s.pose_valid(true);
+      s.pose_estimate_kind(pose_kind_);
       s.position_estimate_base({0.0, 0.0, 0.5});
+      s.velocity_estimate_base(velocity_);
       states_->write(s);
     });
     ASSERT_TRUE(goals_->wait_for_readers(1, 20000ms)) << "no planner: " << planner_->output();
@@ -184,6 +187,8 @@ class PlannerIkGate : public ::testing::Test {
   std::optional<tt::dds::Writer<tt::HealthPubSubType>> fake_health_;
   tt::Health fake_health_sample_;
   unsigned ticks_{0};
+  tt::PoseEstimate pose_kind_{tt::POSE_ESTIMATE_DYNAMIC};  ///< the rig's estimate: converged, ...
+  std::array<double, 3> velocity_{0.0, 0.0, 0.0};          ///< ... at rest
   std::optional<tt::dds::WaitLoop> loop_;
   std::map<std::string, std::vector<tt::GoalStatus>> statuses_by_goal_;
   std::vector<std::string> refusals_;  ///< reasons of the not-ready refusals answer_once_ready saw
@@ -319,6 +324,35 @@ TEST_F(PlannerIkGate, WithRequireIkNoAGoalRunsWithoutAnyIkService) {
   ASSERT_TRUE(s) << planner_->output();
   EXPECT_EQ(s->state(), tt::GOAL_STATE_ACCEPTED) << s->reason();
   EXPECT_TRUE(wait_for("no-ik-needed", tt::GOAL_STATE_SUCCEEDED, 10s)) << planner_->output();
+}
+
+// Every goal is planned from rest: a rig whose estimate says it moves, or cannot say (a quasi-static estimate
+// has velocity 0 by construction, e.g. while the rig's estimator restarts after a gap), is refused with a code
+// clients send again on, until its estimate says rest.
+TEST_F(PlannerIkGate, AGoalIsRefusedAsRigMovingUntilTheRigsEstimateSaysRest) {
+  start(177, {"--require-ik", "no"});
+  describe(servo_paper_rig());
+  pose_kind_ = tt::POSE_ESTIMATE_QUASI_STATIC;
+  const std::optional<tt::GoalStatus> unknown = answer(hold("velocity-unknown", 0.5));
+  ASSERT_TRUE(unknown) << planner_->output();
+  EXPECT_EQ(unknown->state(), tt::GOAL_STATE_REJECTED);
+  EXPECT_EQ(unknown->reason_code(), tt::GOAL_REASON_RIG_MOVING) << unknown->reason();
+  EXPECT_NE(unknown->reason().find("not estimated"), std::string::npos) << unknown->reason();
+
+  pose_kind_ = tt::POSE_ESTIMATE_DYNAMIC;
+  velocity_ = {0.03, 0.0, 0.0};  // over the planner's rest speed, 0.02 m/s
+  loop_->run_until([] { return false; }, 200ms);  // the planner has heard the new state
+  const std::optional<tt::GoalStatus> moving = answer(hold("moving", 0.5));
+  ASSERT_TRUE(moving) << planner_->output();
+  EXPECT_EQ(moving->state(), tt::GOAL_STATE_REJECTED);
+  EXPECT_EQ(moving->reason_code(), tt::GOAL_REASON_RIG_MOVING) << moving->reason();
+
+  velocity_ = {0.01, 0.0, 0.0};
+  loop_->run_until([] { return false; }, 200ms);
+  const std::optional<tt::GoalStatus> at_rest = answer(hold("at-rest", 0.5));
+  ASSERT_TRUE(at_rest) << planner_->output();
+  EXPECT_EQ(at_rest->state(), tt::GOAL_STATE_ACCEPTED) << at_rest->reason();
+  EXPECT_TRUE(wait_for("at-rest", tt::GOAL_STATE_SUCCEEDED, 10s)) << planner_->output();
 }
 
 TEST(PlannerOptions, RequireIkTakesOnlyYesOrNo) {

@@ -24,6 +24,7 @@
 #include "child_process.hpp"
 #include "temp_file.hpp"
 #include "exit_status.hpp"
+#include "tt/core/rest.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/kinematics.hpp"
 #include "tt/core/mechanism_file.hpp"
@@ -134,6 +135,13 @@ class TwinUnderTest {
   bool step(double t, const Vec3& length, const Vec3& rate) {
     command(t, length, rate);
     return wait_state([&](const tt::RigState& s) { return s.header().stamp_ns() == to_ns(t); });
+  }
+
+  // Sim time: after a fault the twin publishes it, then integrates the held plant's settling and runs its
+  // estimator on; its clock is then ahead of the fault's instant. The instant of that next state [s].
+  std::optional<double> settled_after(double t_fault) {
+    if (!wait_state([&](const tt::RigState& s) { return s.header().stamp_ns() > to_ns(t_fault); }, 3s)) return std::nullopt;
+    return static_cast<double>(state->header().stamp_ns()) * 1e-9;
   }
 
   bool mode_becomes(tt::RigMode mode) {
@@ -342,17 +350,20 @@ TEST(TwinProcess, CommandsStoppingWhileMovingFaultWithinTheTimeoutAndOnlyResetCl
 
   // FAULT holds: later commands are not applied (they only advance the twin's time), and the moving
   // command's ramp stopped (1 s more of it would be 1 cm), so the actuators stay where they were.
-  ASSERT_TRUE(twin.step(1.2, start.hold + Vec3(0.05, 0.05, 0.05), Vec3::Zero()));
+  const std::optional<double> settled = twin.settled_after(0.2);
+  ASSERT_TRUE(settled) << "no state after the settling";
+  const double t_later = *settled + 1.0;
+  ASSERT_TRUE(twin.step(t_later, start.hold + Vec3(0.05, 0.05, 0.05), Vec3::Zero()));
   EXPECT_EQ(twin.state->mode(), tt::RIG_MODE_FAULT);
   EXPECT_EQ(twin.state->last_command_seq(), moving);
-  const std::optional<tt::TwinTruth> held = twin.truth_at(1.2);
+  const std::optional<tt::TwinTruth> held = twin.truth_at(t_later);
   ASSERT_TRUE(held);
   EXPECT_EQ(to_eigen(held->actuator_length()), to_eigen(twin.state->length_measured()));
   EXPECT_LT(max_abs(to_eigen(held->actuator_length()) - start.length), 1e-6);
 
   // ENABLE from FAULT is refused with a reason in the log; the rig stays in FAULT.
   twin.control(tt::RIG_REQUEST_ENABLE);
-  ASSERT_TRUE(twin.step(1.3, start.hold, Vec3::Zero()));
+  ASSERT_TRUE(twin.step(t_later + 0.1, start.hold, Vec3::Zero()));
   EXPECT_EQ(twin.state->mode(), tt::RIG_MODE_FAULT);
   EXPECT_EQ(twin.state->last_command_seq(), moving);
   const auto deadline = SteadyClock::now() + 2s;
@@ -367,7 +378,7 @@ TEST(TwinProcess, CommandsStoppingWhileMovingFaultWithinTheTimeoutAndOnlyResetCl
   EXPECT_TRUE(twin.state->fault_text().empty());
   twin.control(tt::RIG_REQUEST_ENABLE);
   ASSERT_TRUE(twin.mode_becomes(tt::RIG_MODE_ENABLED));
-  const std::uint64_t again = twin.command(1.4, start.hold, Vec3::Zero());
+  const std::uint64_t again = twin.command(t_later + 0.2, start.hold, Vec3::Zero());
   ASSERT_TRUE(twin.wait_state([&](const tt::RigState& s) { return s.last_command_seq() == again; }));
 }
 
@@ -396,14 +407,17 @@ TEST(TwinProcess, EstopHoldsWhereTheRigStoodAndRefusesCommandsUntilReset) {
   EXPECT_TRUE(twin.state->fault_flags() & tt::RIG_FAULT_ESTOP);
   EXPECT_EQ(twin.state->last_command_seq(), last);
   // Sim time: the twin reports the e-stop at once, then integrates the held plant's settling, so its next
-  // state is ahead of the last command by that settling (at most its 60 s cap), with the platform at rest.
+  // state is ahead of the last command by that settling and the estimator's run after it (at most their 120 s
+  // and 2 s caps), with the platform at rest (a quarter of the planner's rest) and the estimate dynamic.
   ASSERT_TRUE(twin.wait_state([&](const tt::RigState& s) { return s.header().stamp_ns() > to_ns(t_stop); }, 3s));
   const double t_settled = static_cast<double>(twin.state->header().stamp_ns()) * 1e-9;
   EXPECT_GT(t_settled, t_stop);
-  EXPECT_LE(t_settled, t_stop + 60.0 + 1e-9);
+  EXPECT_LE(t_settled, t_stop + 122.0 + 1e-9);
+  EXPECT_EQ(twin.state->pose_estimate_kind(), tt::POSE_ESTIMATE_DYNAMIC);
   const std::optional<tt::TwinTruth> settled = twin.truth_at(t_settled);
   ASSERT_TRUE(settled);
-  EXPECT_LT(to_eigen(settled->velocity_base()).norm(), 1e-3);
+  EXPECT_LT(to_eigen(settled->velocity_base()).norm(), tt::RestThresholds{}.speed / 4);
+  EXPECT_LT(to_eigen(settled->angular_velocity_body()).norm(), tt::RestThresholds{}.angular_speed / 4);
   t = t_settled;
 
   // Commands keep coming (as they would from a planner that has not noticed yet): none is applied, and the
@@ -501,15 +515,18 @@ TEST(TwinProcess, NonFiniteCommandIsRefusedAndFaultsWithoutMoving) {
   EXPECT_EQ(twin.state->mode(), tt::RIG_MODE_FAULT);
   EXPECT_TRUE(twin.state->fault_flags() & tt::RIG_FAULT_INTERNAL);
   EXPECT_EQ(twin.state->last_command_seq(), good);
-  ASSERT_TRUE(twin.step(1.2, start.hold, Vec3::Zero()));
-  const std::optional<tt::TwinTruth> truth = twin.truth_at(1.2);
+  const std::optional<double> settled = twin.settled_after(0.2);
+  ASSERT_TRUE(settled) << "no state after the settling";
+  const double t_later = *settled + 1.0;
+  ASSERT_TRUE(twin.step(t_later, start.hold, Vec3::Zero()));
+  const std::optional<tt::TwinTruth> truth = twin.truth_at(t_later);
   ASSERT_TRUE(truth);
   EXPECT_LT(max_abs(to_eigen(truth->actuator_length()) - start.length), 1e-9);
   // A stamp far in the future (a wall-time stamp into a sim-time twin) is refused, not integrated for years.
   const std::uint64_t far = twin.command(1.7e9, start.hold, Vec3::Zero());
   (void)far;
-  ASSERT_TRUE(twin.step(1.3, start.hold, Vec3::Zero()));
-  EXPECT_EQ(twin.state->header().stamp_ns(), to_ns(1.3));
+  ASSERT_TRUE(twin.step(t_later + 0.1, start.hold, Vec3::Zero()));
+  EXPECT_EQ(twin.state->header().stamp_ns(), to_ns(t_later + 0.1));
 }
 
 // --- (e) disabled ---------------------------------------------------------------------------------------------

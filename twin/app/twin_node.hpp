@@ -1,8 +1,7 @@
 #pragma once
 // The twin as a rig process over DDS (DESIGN.md §1, §3, §4): it reads ActuatorCommand and RigControl and writes
 // RigDescription, RigState (what the rig's own sensors would report), TwinTruth (what only a twin knows) and
-// Health. Safety lives here as at the bridge: stroke and speed clamps, a command timeout on the steady clock,
-// e-stop, and faults that only a reset clears.
+// Health. A thin adapter: the rig itself (lockstep, following, safety, sensors, settling) is tt::twin_rig.
 
 namespace tt::twin_app {
 

@@ -8,6 +8,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "tt/convert/pose_estimate.hpp"
+#include "tt/convert/rig_mode.hpp"
 
 namespace tt::bridge {
 
@@ -373,12 +374,7 @@ CycleOutput BridgeCore::cycle(std::int64_t steady_ns, std::int64_t stamp_ns,
 
   CycleOutput out;
   out.write = registers(target, m.length, steady_ns);
-  switch (lifecycle_.mode()) {
-    case rig::RigMode::disabled: s.mode(tt::RIG_MODE_DISABLED); break;
-    case rig::RigMode::enabled: s.mode(tt::RIG_MODE_ENABLED); break;
-    case rig::RigMode::fault: s.mode(tt::RIG_MODE_FAULT); break;
-    case rig::RigMode::estop: s.mode(tt::RIG_MODE_ESTOP); break;
-  }
+  s.mode(convert::to_msg(lifecycle_.mode()));
   s.fault_flags(lifecycle_.faults());
   s.fault_text(fault_text());
   s.last_command_seq(last_command_seq_);

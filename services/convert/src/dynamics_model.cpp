@@ -23,24 +23,6 @@ dynamics::Model dynamics_model_from(const tt::RigDescription& d) {
   return model;
 }
 
-estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length, double noise_force) {
-  estimation::EstimatorModel m;
-  m.mechanism = model.mechanism;
-  m.payload_mass = model.payload_mass;
-  m.gravity = model.gravity;
-  m.gravity_acceleration = model.gravity_acceleration;
-  if (model.actuator.kind == ActuatorKind::hydraulic) {
-    const HydraulicParams& h = model.actuator.hydraulic;
-    m.force_sensing.includes_cylinder_friction = true;
-    m.force_sensing.viscous_friction = h.viscous_friction;
-    m.force_sensing.coulomb_friction = h.coulomb_friction;
-    m.force_sensing.coulomb_speed = h.coulomb_speed;
-  }
-  if (noise_length > 0) m.noise.length = noise_length;
-  if (noise_force > 0) m.noise.force = noise_force;
-  return m;
-}
-
 tt::TwinTruth twin_truth_from(const dynamics::Model& model, const dynamics::Sample& s, std::int64_t stamp_ns) {
   tt::TwinTruth tr;
   tr.header().stamp_ns(stamp_ns);

@@ -144,6 +144,11 @@ std::optional<NotReady> PlannerNode::why_not_ready() const {
   // be seen at rest first. In sim time the twin's clock stands still between goals, so such a residual would
   // never decay.
   if (!runner_.rest_position()) {
+    // A quasi-static estimate has velocity 0 by construction: after a (re)start of the rig's estimator (a gap
+    // in its samples, a divergence) the platform may still swing while it reads as still.
+    if (last_state_->pose_estimate_kind() != tt::POSE_ESTIMATE_DYNAMIC)
+      return NotReady{R::rig_moving, "the rig's velocity is not estimated yet (quasi-static pose estimate, the "
+                                     "estimator is starting): rest cannot be told"};
     if (auto moving = why_moving(convert::to_eigen(last_state_->velocity_estimate_base()),
                                  convert::to_eigen(last_state_->angular_velocity_estimate_body()), options_.rest))
       return NotReady{R::rig_moving, *moving};

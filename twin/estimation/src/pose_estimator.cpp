@@ -304,9 +304,9 @@ Estimate update(const EstimatorModel& model, EstimatorState& state, const Measur
     state.nis_average += weight * (nis_capped - state.nis_average);
     const bool settled = position_std(state) < model.filter.converged_position_std &&
                          state.nis_average < model.filter.converged_nis_average;
-    if (!settled) state.settled_since = -1.0;
-    else if (state.settled_since < 0.0) state.settled_since = m.t;
-    if (settled && m.t - state.settled_since >= model.filter.converged_hold_time) state.converged = true;
+    if (!settled) state.settled_since.reset();
+    else if (!state.settled_since) state.settled_since = m.t;
+    if (settled && m.t - *state.settled_since >= model.filter.converged_hold_time) state.converged = true;
   }
   if (!state.converged)
     return fallback(model, m.length,

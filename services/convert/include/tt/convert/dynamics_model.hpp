@@ -8,7 +8,6 @@
 #include "tt/dynamics/model.hpp"
 #include "tt/dynamics/simulator.hpp"
 #include "tt/msgs/TwinTruth.h"
-#include "tt/estimation/model.hpp"
 
 namespace tt::convert {
 
@@ -19,12 +18,6 @@ namespace tt::convert {
 /// The twin model a description states (mechanism, payload, gravity, actuator model and parameters).
 /// Throws std::invalid_argument naming a bad field.
 [[nodiscard]] dynamics::Model dynamics_model_from(const tt::RigDescription& description);
-
-/// The estimator's model of a rig described by `model`: its mechanism, payload and gravity; a hydraulic
-/// rig's measured force is the chamber force (friction included, ForceSensing); the default sensor noise
-/// unless `noise_length` / `noise_force` (standard deviations, > 0) say otherwise.
-[[nodiscard]] estimation::EstimatorModel estimator_model_from(const dynamics::Model& model, double noise_length = 0.0,
-                                                              double noise_force = 0.0);
 
 /// The TwinTruth of one true state of a plant of `model` (the twin's, or the rig emulator's), stamped `stamp_ns`.
 [[nodiscard]] tt::TwinTruth twin_truth_from(const dynamics::Model& model, const dynamics::Sample& sample,

@@ -1,6 +1,6 @@
 #pragma once
 // tt::estimation's estimate -> RigState's pose fields: what tt-twin and tt-bridge both publish, written once.
-// (The estimator's model of a twin: estimator_model_from in dynamics_model.hpp.)
+// (The estimator's model of a twin: tt::twin_rig::estimator_model.)
 
 #include "tt/estimation/pose_estimator.hpp"
 #include "tt/msgs/RigState.h"

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -74,7 +75,7 @@ struct EstimatorState {
   Vec3 length_rate{Vec3::Zero()};     ///< the previous sample's measured length rates [m/s]
   int rejections_in_a_row{0};
   double nis_average{0.0};            ///< of the normalised innovation squared, over FilterOptions::converged_nis_time
-  double settled_since{-1.0};         ///< time since which the convergence conditions hold; < 0: they do not
+  std::optional<double> settled_since;  ///< time since which the convergence conditions hold; none: they do not
   bool converged{false};              ///< has reported DYNAMIC since the last (re)start
 };
 

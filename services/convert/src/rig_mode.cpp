@@ -1,11 +1,9 @@
-// The rig core's fault bits (tt::rig::fault, DDS-free) are RigState.fault_flags' RIG_FAULT_* constants of
-// idl/RigState.idl: this translation unit does not compile when the two disagree.
-
-#include "tt/msgs/RigState.h"
-#include "tt/rig_safety/rig_safety.hpp"
+#include "tt/convert/rig_mode.hpp"
 
 namespace tt::convert {
 
+// The rig core's fault bits are idl/RigState.idl's RIG_FAULT_* constants: this translation unit does not
+// compile when the two disagree.
 static_assert(rig::fault::command_timeout == tt::RIG_FAULT_COMMAND_TIMEOUT);
 static_assert(rig::fault::estop == tt::RIG_FAULT_ESTOP);
 static_assert(rig::fault::stroke_limit == tt::RIG_FAULT_STROKE_LIMIT);
@@ -14,5 +12,15 @@ static_assert(rig::fault::cable_slack == tt::RIG_FAULT_CABLE_SLACK);
 static_assert(rig::fault::communication == tt::RIG_FAULT_COMMUNICATION);
 static_assert(rig::fault::controller == tt::RIG_FAULT_CONTROLLER);
 static_assert(rig::fault::internal == tt::RIG_FAULT_INTERNAL);
+
+tt::RigMode to_msg(rig::RigMode mode) {
+  switch (mode) {
+    case rig::RigMode::disabled: return tt::RIG_MODE_DISABLED;
+    case rig::RigMode::enabled: return tt::RIG_MODE_ENABLED;
+    case rig::RigMode::fault: return tt::RIG_MODE_FAULT;
+    case rig::RigMode::estop: return tt::RIG_MODE_ESTOP;
+  }
+  return tt::RIG_MODE_FAULT;
+}
 
 }  // namespace tt::convert
