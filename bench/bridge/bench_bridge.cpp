@@ -11,10 +11,10 @@
 #include <thread>
 #include <vector>
 
-#include "bridge_core.hpp"
-#include "controller.hpp"
-#include "modbus_client.hpp"
-#include "server.hpp"
+#include "tt/bridge/bridge_core.hpp"
+#include "tt/rig_emulator/controller.hpp"
+#include "tt/bridge/modbus_client.hpp"
+#include "tt/rig_emulator/server.hpp"
 
 namespace {
 

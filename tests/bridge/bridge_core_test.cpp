@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "bridge_core.hpp"
+#include "tt/bridge/bridge_core.hpp"
 
 namespace mm = tt::modbus_map;
 using tt::bridge::BridgeConfig;

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "controller.hpp"
-#include "faults.hpp"
+#include "tt/rig_emulator/controller.hpp"
+#include "tt/rig_emulator/faults.hpp"
 
 namespace mm = tt::modbus_map;
 using tt::rig_emulator::Controller;

@@ -20,7 +20,7 @@
 #include <spdlog/spdlog.h>
 
 #include "rig_peer.hpp"
-#include "scorecard.hpp"
+#include "tt/mission/scorecard.hpp"
 #include "tt/core/mechanism.hpp"
 #include "tt/msgs/SetpointPubSubTypes.h"
 #include "tt/msgs/TwinTruthPubSubTypes.h"
@@ -252,11 +252,9 @@ constexpr double kEstimateAgreementBound = 0.005;  // [m] estimate vs estimate a
                                                    // (quasi-static), 2.22 mm (model-based)
 constexpr std::size_t kSamplesMin = 500;           // of 1000 at 500 Hz over 2 s; worst 762 (tt-twin starved)
 
-// In one clean-clone CI run both paths scored 55.7 mm against their own truth and the bridge's estimate 57 mm,
-// while each truth lay within 0.5 mm of the ellipse and the two truths agreed to 0.36 mm: tt-twin and
-// tt-rig-emulator stamped with a wall offset taken at start-up, and the freshly booted machine's clock was
-// being slewed (43 ms within seconds). They now convert each steady instant with the offset of the moment
-// (dds::wall_ns_of_steady).
+// Both rigs keep time on the steady clock and stamp on the wall clock with the offset of the moment
+// (dds::wall_ns_of_steady): with an offset taken at start-up, a freshly booted machine's clock slew puts every
+// truth tens of milliseconds, and so tens of millimetres at speed, off the planner's stamps.
 TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
   const Trace twin = run_eq31(fs::path(TT_DEPLOYMENTS) / "twin.json", 108);
   const Trace bridge = run_eq31(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);

@@ -4,7 +4,7 @@
 
 #include "tt/modbus_map/register_map.hpp"
 #include "tt/msgs/RigState.h"
-#include "watches.hpp"
+#include "tt/bridge/watches.hpp"
 
 namespace tt::bridge {
 namespace {

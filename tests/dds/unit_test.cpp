@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "tt/dds/clock.hpp"
@@ -63,6 +65,23 @@ TEST(SimClock, NeverRunsBackwards) {
   EXPECT_FALSE(clock.set_sim_ns(999));
   EXPECT_EQ(clock.now_ns(), 1'000);
   EXPECT_THROW((void)tt::dds::parse_time_base("simulated"), std::invalid_argument);
+}
+
+TEST(TimeBase, TheOptionWinsOverTheEnvironmentWhichWinsOverWall) {
+  ::unsetenv("TT_TIME_BASE");
+  EXPECT_EQ(tt::dds::time_base_from(std::nullopt), tt::dds::TimeBase::wall);
+  ::setenv("TT_TIME_BASE", "sim", 1);
+  EXPECT_EQ(tt::dds::time_base_from(std::nullopt), tt::dds::TimeBase::sim);
+  EXPECT_EQ(tt::dds::time_base_from("wall"), tt::dds::TimeBase::wall);
+  ::setenv("TT_TIME_BASE", "simulated", 1);
+  try {
+    (void)tt::dds::time_base_from(std::nullopt);
+    ADD_FAILURE() << "a bad $TT_TIME_BASE was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("$TT_TIME_BASE"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(tt::dds::time_base_from("sim"), tt::dds::TimeBase::sim) << "the option does not read the environment";
+  ::unsetenv("TT_TIME_BASE");
 }
 
 TEST(WallClock, FollowsTheSystemClock) {

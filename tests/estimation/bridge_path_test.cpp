@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bridge_core.hpp"
-#include "controller.hpp"
+#include "tt/bridge/bridge_core.hpp"
+#include "tt/rig_emulator/controller.hpp"
 #include "plant_run.hpp"
 
 namespace tt::estimation {

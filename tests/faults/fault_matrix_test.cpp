@@ -440,7 +440,7 @@ TEST_F(FaultMatrix, BridgeStoppedOneSecondMidGoal) { run_case(217, Victim::bridg
 TEST_F(FaultMatrix, EmulatorKilledMidGoal) { run_case(218, Victim::emulator, Fault::kill); }
 // The emulator's plant, frozen by SIGSTOP, swings on after SIGCONT, while the bridge's estimator restarts after
 // the gap and reports the quasi-static pose (velocity 0 by construction) until it converges: the planner must
-// not read that as rest (it once did, in 1 of 7 runs, and the recovery goal aborted on a 40.5 N force mismatch).
+// not read that as rest, or the recovery goal starts on a swinging platform (and aborts on a force mismatch).
 TEST_F(FaultMatrix, EmulatorStoppedOneSecondMidGoal) { run_case(219, Victim::emulator, Fault::stop_1s); }
 
 }  // namespace

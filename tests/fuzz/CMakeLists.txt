@@ -86,9 +86,9 @@ function(tt_sanitized_test name)
   set_tests_properties(${name} PROPERTIES LABELS sanitize
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
 endfunction()
-set(core_tests test_mechanism test_kinematics test_statics test_statics_jacobian test_workspace)
+set(core_tests mechanism kinematics statics statics_jacobian workspace)
 list(TRANSFORM core_tests PREPEND ${src}/tests/core/)
-list(TRANSFORM core_tests APPEND .cpp)
+list(TRANSFORM core_tests APPEND _test.cpp)
 tt_sanitized_test(san_core_tests SOURCES ${core_tests} LIBS san_core)
 tt_sanitized_test(san_launch_tests SOURCES ${src}/tests/launch/deployment_test.cpp
                   ${src}/tests/launch/installation_test.cpp LIBS san_launch)

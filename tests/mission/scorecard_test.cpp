@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "scorecard.hpp"
+#include "tt/mission/scorecard.hpp"
 
 namespace tt::mission {
 namespace {

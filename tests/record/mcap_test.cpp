@@ -12,7 +12,7 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
-#include "plan.hpp"
+#include "tt/replay/plan.hpp"
 #include "sample_values.hpp"
 #include "tt/mcap/mcap.hpp"
 #include "tt/msgs/RigStatePubSubTypes.h"

@@ -286,8 +286,8 @@ TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
   const auto& expected = recorded().commands;
   const int domain = 56;
   // The reader before tt-ik, so that it is in tt-ik's first discovery. Still, a volatile writer sends only to
-  // the readers it has matched, and the two sides see a match at different moments: tt-ik's first commands went
-  // to no one in 2 of 8 runs here (got seq 7..586 and 17..586 of 1..586) although this side had matched. So the
+  // the readers it has matched, and the two sides see a match at different moments: tt-ik's first commands can
+  // go to no one (seq 7..586 and 17..586 of 1..586 arrived) although this side had matched. So the
   // comparison is by seq, and a lost head of the stream (at most the writer's history depth, 64) is counted and
   // printed, not failed; a command tt-ik did not write, or wrote differently, still fails.
   tt::dds::Participant participant{dds(domain), "replay-regression-ik"};
@@ -305,8 +305,8 @@ TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
                        "2", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain",
                        std::to_string(domain)},
                       {}, (work_dir() / "ik-replay.log").string()};
-  // 60 s, under ctest's 90 s, so that a missing command fails here with what is known (this replay once hung
-  // until ctest's timeout, with tt-replay done and tt-ik's log clean: which commands were missing is the clue).
+  // 60 s, under ctest's 90 s, so that a missing command fails here with what is known (which commands were
+  // missing is the clue).
   const std::uint64_t last_seq = expected.back().header().seq();
   const bool done =
       loop.run_until([&] { return !got.empty() && got.back().header().seq() >= last_seq && !replay.running(); }, 60s);

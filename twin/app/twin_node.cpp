@@ -101,8 +101,7 @@ TwinOptions parse_options(cli::Args& args) {
   o.seed = static_cast<std::uint64_t>(seed);
   o.prefix = args.string("--topic-prefix", "");
   o.enabled = args.flag("--enabled");
-  const char* env_base = std::getenv("TT_TIME_BASE");
-  o.time_base = dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+  o.time_base = dds::time_base_from(args.value("--time-base"));
   args.finish();
   if (o.noise_length < 0 || o.noise_force < 0) throw std::invalid_argument("sensor noise must be >= 0");
   dynamics::validate(o.model);
@@ -189,11 +188,10 @@ class TwinNode {
   void on_control() {
     control_.take_all([this](const tt::RigControl& c, const auto&) {
       rig::Request r = rig::Request::disable;
-      switch (c.request()) {
-        case tt::RIG_REQUEST_ENABLE: r = rig::Request::enable; break;
-        case tt::RIG_REQUEST_DISABLE: r = rig::Request::disable; break;
-        case tt::RIG_REQUEST_ESTOP: r = rig::Request::estop; break;
-        case tt::RIG_REQUEST_RESET: r = rig::Request::reset; break;
+      try {
+        r = convert::request_from(c.request());
+      } catch (const std::invalid_argument& e) {
+        node_.log().error("{} from {}: taken as disable", e.what(), c.header().writer_id());
       }
       const twin_rig::Outcome out = rig_.on_request(r);
       if (out.refused) node_.log().warn("{} (from {}: {})", *out.refused, c.header().writer_id(), c.reason());

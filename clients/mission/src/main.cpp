@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "scorecard.hpp"
+#include "tt/mission/scorecard.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
@@ -502,8 +502,7 @@ int main(int argc, char** argv) {
     if (options.max_error > 0 && options.samples_required() == 0)
       throw std::invalid_argument("--max-error: nothing would be scored (errors are scored after the first period: "
                                   "--periods 2 or more)");
-    const char* env_base = std::getenv("TT_TIME_BASE");
-    const auto base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    const auto base = tt::dds::time_base_from(args.value("--time-base"));
     args.finish();
     tt::dds::Node node{{.name = "tt-mission", .dds = ctx.dds, .time_base = base}};
     Mission mission(node, options);

@@ -1,4 +1,4 @@
-#include "scorecard.hpp"
+#include "tt/mission/scorecard.hpp"
 
 #include <algorithm>
 #include <cmath>

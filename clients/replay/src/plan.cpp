@@ -1,4 +1,4 @@
-#include "plan.hpp"
+#include "tt/replay/plan.hpp"
 
 #include <algorithm>
 #include <map>

@@ -11,7 +11,7 @@
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <spdlog/spdlog.h>
 
-#include "plan.hpp"
+#include "tt/replay/plan.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dds/participant.hpp"

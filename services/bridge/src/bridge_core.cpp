@@ -1,4 +1,4 @@
-#include "bridge_core.hpp"
+#include "tt/bridge/bridge_core.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,14 +9,13 @@
 
 #include "tt/convert/pose_estimate.hpp"
 #include "tt/convert/rig_mode.hpp"
+#include "tt/core/time.hpp"
 
 namespace tt::bridge {
 
 namespace mm = tt::modbus_map;
 
 namespace {
-
-double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 template <class A>
 Vec3 to_vec(const A& a) {

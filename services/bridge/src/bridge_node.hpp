@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "bridge_core.hpp"
-#include "modbus_client.hpp"
+#include "tt/bridge/bridge_core.hpp"
+#include "tt/bridge/modbus_client.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/RigControlPubSubTypes.h"

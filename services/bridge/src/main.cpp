@@ -99,8 +99,7 @@ int main(int argc, char** argv) {
     if (misses < 0 || misses > 100 || misses != static_cast<int>(misses))
       throw std::invalid_argument("--misses: must be an integer in 0..100");
     options.misses_allowed = static_cast<int>(misses);
-    const char* env_base = std::getenv("TT_TIME_BASE");
-    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    const tt::dds::TimeBase base = tt::dds::time_base_from(args.value("--time-base"));
     const double realtime = args.number("--realtime", 0);
     if (realtime != 0 && (realtime < 1 || realtime > 99 || realtime != static_cast<int>(realtime)))
       throw std::invalid_argument("--realtime: must be an integer priority in 1..99");

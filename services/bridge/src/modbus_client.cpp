@@ -1,6 +1,6 @@
-#include "modbus_client.hpp"
+#include "tt/bridge/modbus_client.hpp"
 
-#include "bridge_core.hpp"
+#include "tt/bridge/bridge_core.hpp"
 
 #include <cerrno>
 #include <cmath>

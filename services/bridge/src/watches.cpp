@@ -1,18 +1,17 @@
-#include "watches.hpp"
+#include "tt/bridge/watches.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <spdlog/fmt/fmt.h>
 
+#include "tt/core/time.hpp"
 #include "tt/modbus_map/register_map.hpp"
 #include "tt/msgs/RigState.h"
 
 namespace tt::bridge {
 
 namespace {
-
-double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 std::int32_t counts(double length) {
   return static_cast<std::int32_t>(std::lround(length / modbus_map::kLengthPerCount));
@@ -91,8 +90,8 @@ std::optional<Fault> StalenessWatch::update(double length, std::int64_t steady_n
   }
   ++reads_unchanged_;
   // A transducer's noise moves its count within a few reads; over a handful of slow reads (replies late by
-  // 14 ms: 7 in 0.2 s) a still plant's count can stand, and was once taken for a frozen transducer before the
-  // late replies' own fault. So the stale time must also hold as many reads.
+  // 14 ms: 7 in 0.2 s) a still plant's count can stand, and that is no frozen transducer. So the stale time
+  // must also hold as many reads.
   if (!(stale_s_ > 0) || seconds(steady_ns - changed_ns_) <= stale_s_ || reads_unchanged_ < kStaleReadsMin)
     return std::nullopt;
   return Fault{FaultCause::sensor_frozen, axis_, tt::RIG_FAULT_CONTROLLER,

@@ -1,5 +1,8 @@
 #include "tt/convert/rig_mode.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace tt::convert {
 
 // The rig core's fault bits are idl/RigState.idl's RIG_FAULT_* constants: this translation unit does not
@@ -21,6 +24,16 @@ tt::RigMode to_msg(rig::RigMode mode) {
     case rig::RigMode::estop: return tt::RIG_MODE_ESTOP;
   }
   return tt::RIG_MODE_FAULT;
+}
+
+rig::Request request_from(tt::RigRequest request) {
+  switch (request) {
+    case tt::RIG_REQUEST_ENABLE: return rig::Request::enable;
+    case tt::RIG_REQUEST_DISABLE: return rig::Request::disable;
+    case tt::RIG_REQUEST_ESTOP: return rig::Request::estop;
+    case tt::RIG_REQUEST_RESET: return rig::Request::reset;
+  }
+  throw std::invalid_argument("unknown rig request " + std::to_string(static_cast<int>(request)));
 }
 
 }  // namespace tt::convert

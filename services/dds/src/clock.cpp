@@ -1,6 +1,7 @@
 #include "tt/dds/clock.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,17 @@ TimeBase parse_time_base(std::string_view text) {
   if (text == "wall") return TimeBase::wall;
   if (text == "sim") return TimeBase::sim;
   throw std::invalid_argument("time base '" + std::string{text} + "': expected 'wall' or 'sim'");
+}
+
+TimeBase time_base_from(const std::optional<std::string>& option) {
+  if (option) return parse_time_base(*option);
+  const char* env = std::getenv("TT_TIME_BASE");
+  if (env == nullptr) return TimeBase::wall;
+  try {
+    return parse_time_base(env);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("$TT_TIME_BASE: ") + e.what());
+  }
 }
 
 std::string_view to_string(TimeBase base) noexcept { return base == TimeBase::wall ? "wall" : "sim"; }

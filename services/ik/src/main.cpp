@@ -41,8 +41,7 @@ int main(int argc, char** argv) {
     options.payload_mass = args.number("--payload", 0.0);
     if (options.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
     options.core.max_gap = args.positive("--max-gap", options.core.max_gap);
-    const char* env_base = std::getenv("TT_TIME_BASE");
-    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    const tt::dds::TimeBase base = tt::dds::time_base_from(args.value("--time-base"));
     args.finish();
 
     // STARTING on tt/health until a valid rig description arrives: the planner accepts goals only from then on.

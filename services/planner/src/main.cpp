@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
     options.ik_health_timeout = args.positive("--ik-health-timeout", options.ik_health_timeout);
     options.runner.limits.speed_max = args.positive("--speed-max", 0.25);
     options.runner.limits.acceleration_max = args.positive("--acceleration-max", 1.5);
-    const char* env_base = std::getenv("TT_TIME_BASE");
-    const tt::dds::TimeBase base = tt::dds::parse_time_base(args.string("--time-base", env_base ? env_base : "wall"));
+    const tt::dds::TimeBase base = tt::dds::time_base_from(args.value("--time-base"));
     args.finish();
 
     tt::dds::Node node{{.name = "tt-planner", .dds = ctx.dds, .time_base = base}};

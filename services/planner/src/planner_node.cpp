@@ -9,6 +9,7 @@
 #include "tt/convert/goal.hpp"
 #include "tt/convert/rig_description.hpp"
 #include "tt/convert/vector.hpp"
+#include "tt/core/time.hpp"
 #include "tt/msgs/topics.hpp"
 
 namespace tt::planner {
@@ -23,8 +24,6 @@ const char* mode_name(tt::RigMode mode) {
   }
   return "in an unknown mode";
 }
-
-std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 // The wording of a refusal for a loop still coming up (clients decide on GoalReason, not on this text).
 constexpr const char* kNoIk = "no IK service ready: ";
@@ -200,7 +199,7 @@ void PlannerNode::check_ik() {
   // Writers of instances that stopped or vanished long ago (restarts) are forgotten.
   std::erase_if(ik_peers_, [&](const auto& entry) {
     return (entry.second.stopped || entry.second.liveliness_lost) &&
-           steady - entry.second.last_seen_steady_ns > seconds_to_ns(60.0);
+           steady - entry.second.last_seen_steady_ns > nanoseconds(60.0);
   });
   std::optional<IkNotReady> why =
       why_ik_not_ready(ik_peers_, options_.ik_process_name, steady, options_.ik_health_timeout);
@@ -329,7 +328,7 @@ void PlannerNode::on_watchdog() {
       awaiting_rig_ = false;
       return;
     }
-    if (steady - outstanding_sent_steady_ns_ >= seconds_to_ns(options_.resend_period)) {
+    if (steady - outstanding_sent_steady_ns_ >= nanoseconds(options_.resend_period)) {
       setpoints_.write(*outstanding_);
       outstanding_sent_steady_ns_ = steady;
     }
@@ -343,7 +342,7 @@ void PlannerNode::on_watchdog() {
     awaiting_rig_ = false;
     return;
   }
-  if (steady - last_progress_steady_ns_ >= seconds_to_ns(options_.progress_period)) {
+  if (steady - last_progress_steady_ns_ >= nanoseconds(options_.progress_period)) {
     last_progress_steady_ns_ = steady;
     if (const auto u = runner_.progress()) publish(*u);
   }

@@ -1,4 +1,4 @@
-#include "controller.hpp"
+#include "tt/rig_emulator/controller.hpp"
 
 #include <algorithm>
 #include <cmath>

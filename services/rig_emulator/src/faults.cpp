@@ -1,4 +1,4 @@
-#include "faults.hpp"
+#include "tt/rig_emulator/faults.hpp"
 
 #include <cmath>
 #include <cstdlib>

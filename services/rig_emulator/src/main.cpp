@@ -13,8 +13,8 @@
 
 #include <spdlog/logger.h>
 
-#include "controller.hpp"
-#include "server.hpp"
+#include "tt/rig_emulator/controller.hpp"
+#include "tt/rig_emulator/server.hpp"
 #include "truth_publisher.hpp"
 #include "tt/cli/args.hpp"
 #include "tt/cli/realtime.hpp"

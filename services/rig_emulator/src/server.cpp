@@ -1,4 +1,4 @@
-#include "server.hpp"
+#include "tt/rig_emulator/server.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -4,17 +4,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "tt/core/validate.hpp"
+
 namespace tt {
-namespace {
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
-bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
-
-}  // namespace
 
 std::string to_string(ActuatorKind kind) {
   switch (kind) {

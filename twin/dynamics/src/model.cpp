@@ -3,18 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tt/core/validate.hpp"
+
 namespace tt::dynamics {
-
-namespace {
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
-bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
-
-}  // namespace
 
 void validate(const Model& model) {
   tt::validate(model.mechanism);

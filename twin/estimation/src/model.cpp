@@ -4,16 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "tt/core/validate.hpp"
+
 namespace tt::estimation {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("estimator model: " + what);
-}
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
-bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
+void require(bool ok, const std::string& what) { tt::require(ok, "estimator model: " + what); }
 
 }  // namespace
 

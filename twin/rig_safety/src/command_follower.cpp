@@ -4,13 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tt/core/time.hpp"
+
 namespace tt::rig {
-
-namespace {
-
-double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-
-}  // namespace
 
 CommandFollower::CommandFollower(double command_timeout) : command_timeout_(command_timeout) {
   if (!std::isfinite(command_timeout) || !(command_timeout > 0))

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tt/core/rest.hpp"
+#include "tt/core/time.hpp"
 
 namespace tt::twin_rig {
 namespace {
@@ -74,8 +75,7 @@ TwinRig::TwinRig(Config config, std::int64_t steady_start_ns)
 }
 
 std::int64_t TwinRig::ns_of(double t) const {
-  const auto t_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
-  return sim_time() ? t_ns : steady_start_ns_ + t_ns;
+  return sim_time() ? nanoseconds(t) : steady_start_ns_ + nanoseconds(t);
 }
 
 std::int64_t TwinRig::now_ns() const { return ns_of(simulator_.state().t); }
@@ -122,7 +122,7 @@ Outcome TwinRig::on_command(const Command& c, std::int64_t steady_ns, std::int64
   last_command_steady_ns_ = steady_ns;
   const bool sim = sim_time();
   // Sim time: the command's stamp is the rig's next instant; integrate up to it with what was held.
-  const double ahead = static_cast<double>(c.stamp_ns - now_ns()) * 1e-9;
+  const double ahead = seconds(c.stamp_ns - now_ns());
   if (sim && ahead > config_.max_lockstep_jump) {
     if (++jump_refusals_ % 100 == 1) {
       char text[192];
@@ -134,7 +134,7 @@ Outcome TwinRig::on_command(const Command& c, std::int64_t steady_ns, std::int64
     out.publish = true;
     return out;
   }
-  if (sim && ahead > 0) advance_to(static_cast<double>(c.stamp_ns) * 1e-9, out);
+  if (sim && ahead > 0) advance_to(seconds(c.stamp_ns), out);
   if (lifecycle_.enabled()) {
     if (sim) apply(c, out);
     else follow(c, steady_ns, late_ns, out);
@@ -163,7 +163,7 @@ void TwinRig::apply(const Command& c, Outcome& out) {
   }
   // First-order hold from the command's stamp, l_cmd(t) = length + rate (t - stamp), evaluated at the twin's
   // present (a command stamped before the present is applied without advancing), and kept within the stroke.
-  const double since_stamp = static_cast<double>(now_ns() - c.stamp_ns) * 1e-9;
+  const double since_stamp = seconds(now_ns() - c.stamp_ns);
   const rig::SafeCommand now = rig::make_safe(limits(), safe.length + safe.rate * since_stamp, safe.rate);
   clamped_ = safe.clamped;
   note_clamped(c, out);
@@ -189,7 +189,7 @@ void TwinRig::follow(const Command& c, std::int64_t steady_ns, std::int64_t late
 
 Outcome TwinRig::tick(std::int64_t steady_ns) {
   Outcome out;
-  const double t = static_cast<double>(steady_ns - steady_start_ns_) * 1e-9;
+  const double t = seconds(steady_ns - steady_start_ns_);
   if (lifecycle_.enabled()) steer_to(t, out);
   advance_to(t, out);
   out.publish = true;
@@ -220,7 +220,7 @@ void TwinRig::steer_to(double t, Outcome& out) {
 Outcome TwinRig::watchdog(std::int64_t steady_ns) {
   Outcome out;
   if (!lifecycle_.enabled() || last_command_steady_ns_ == 0) return out;
-  const double since = static_cast<double>(steady_ns - last_command_steady_ns_) * 1e-9;
+  const double since = seconds(steady_ns - last_command_steady_ns_);
   if (rig::command_timed_out(last_rate_.cwiseAbs().maxCoeff() > rig::kMovingRate, since, config_.command_timeout)) {
     char reason[128];
     std::snprintf(reason, sizeof reason, "no command for %.3f s while moving (timeout %.3f s)", since,

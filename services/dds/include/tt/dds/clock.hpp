@@ -3,6 +3,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <string_view>
 
 namespace tt::dds {
@@ -13,8 +15,8 @@ namespace tt::dds {
 [[nodiscard]] std::int64_t steady_now_ns() noexcept;
 /// The wall-clock instant of a steady-clock instant, by the two clocks' offset now, for a process that keeps
 /// time on the steady clock (an integrator) but stamps on the wall clock like everyone else. An offset taken
-/// once at start-up drifts from the wall clock whenever NTP slews or steps it: by 43 ms within seconds in one
-/// CI run on a freshly booted machine, which put every wall-time TwinTruth that far off the planner's stamps.
+/// once at start-up drifts from the wall clock whenever NTP slews or steps it (tens of milliseconds within
+/// seconds on a freshly booted machine), and every stamp made with it drifts as far off its peers' stamps.
 [[nodiscard]] std::int64_t wall_ns_of_steady(std::int64_t steady_ns) noexcept;
 
 enum class TimeBase {
@@ -24,6 +26,9 @@ enum class TimeBase {
 
 /// "wall" or "sim"; anything else is std::invalid_argument.
 [[nodiscard]] TimeBase parse_time_base(std::string_view text);
+/// A process's time base: its --time-base option when given, else $TT_TIME_BASE (how a deployment sets it for
+/// all its processes), else wall. Throws std::invalid_argument naming the bad value.
+[[nodiscard]] TimeBase time_base_from(const std::optional<std::string>& option);
 [[nodiscard]] std::string_view to_string(TimeBase base) noexcept;
 
 /// The clock a process stamps its samples with. In wall time it reads the system clock; in sim time it

@@ -63,8 +63,8 @@ struct SafeCommand {
 }
 /// [m/s]: a command with a larger |rate| still moves. A stream that stops below it drifts less than 1 mm over
 /// a 0.2 s timeout, after which the rig holds: the feed-forward's last command of a goal still follows the
-/// platform's settling sway (1.3e-3 m/s after the paper's eq. 31 in sim time, which faulted the rig after every
-/// goal at the former 1e-3), and that is no motion to fault on.
+/// platform's settling sway (1.3e-3 m/s after the paper's eq. 31 in sim time), and that is no motion to fault
+/// on.
 inline constexpr double kMovingRate = 5e-3;
 
 }  // namespace tt::rig

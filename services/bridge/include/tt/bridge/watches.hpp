@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "fault.hpp"
+#include "tt/bridge/fault.hpp"
 
 namespace tt::bridge {
 

@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
-#include "controller.hpp"
-#include "faults.hpp"
+#include "tt/rig_emulator/controller.hpp"
+#include "tt/rig_emulator/faults.hpp"
 
 namespace tt::rig_emulator {
 

@@ -16,8 +16,8 @@
 #include <tuple>
 #include <utility>
 
-#include "fault.hpp"
-#include "watches.hpp"
+#include "tt/bridge/fault.hpp"
+#include "tt/bridge/watches.hpp"
 
 #include "tt/core/statics.hpp"
 #include "tt/core/actuator.hpp"
