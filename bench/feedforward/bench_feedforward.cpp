@@ -4,11 +4,12 @@
 
 #include "tt/feedforward/feedforward.hpp"
 #include "tt/feedforward/periodic.hpp"
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 
 namespace {
 
 using namespace tt::feedforward;
+using namespace tt::ik;
 
 void BM_Evaluate(benchmark::State& st) {
   const FeedForwardModel model = paper_servo_model();

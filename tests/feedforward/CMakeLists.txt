@@ -17,11 +17,3 @@ if(TARGET tt::dynamics)
   tt_feedforward_test(tt_feedforward_twin_test twin_test.cpp)
   target_link_libraries(tt_feedforward_twin_test PRIVATE tt::dynamics)
 endif()
-# The per-setpoint logic of tt-ik (state along a goal, limit checks, reporting), against the RK4 plant too.
-tt_feedforward_test(tt_feedforward_setpoint_ik_test setpoint_ik_test.cpp)
-if(TARGET tt::dynamics)
-  # SetpointIk's commands, per 2 ms setpoint, on the CVODE hydraulic twin over two goals,
-  # and on the planner's eq. 31 goal (tt::planning), as the hydraulic main job runs it.
-  tt_feedforward_test(tt_feedforward_setpoint_ik_twin_test setpoint_ik_twin_test.cpp)
-  target_link_libraries(tt_feedforward_setpoint_ik_twin_test PRIVATE tt::dynamics tt::planning)
-endif()

@@ -1,6 +1,6 @@
 // tt-ik as a real process over the `local` profile, each test in its own domain (80..89, 170). The test plays planner
 // and rig: it publishes a RigDescription (the servo paper rig) and Setpoints, and reads tt-ik's ActuatorCommands
-// and IkStatuses. Commands are compared with the core's offline answer (tt::feedforward::SetpointIk on the same
+// and IkStatuses. Commands are compared with the core's offline answer (tt::ik::SetpointIk on the same
 // description). Every wait is bounded; the child is killed if a test ends early.
 
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@
 #include "tt/convert/vector.hpp"
 #include "tt/dds/endpoint.hpp"
 #include "tt/dds/participant.hpp"
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/IkStatusPubSubTypes.h"
@@ -172,7 +172,7 @@ TEST(IkProcess, CommandsAlongASmoothPathEqualTheCoresOfflineAnswer) {
   ASSERT_TRUE(ik.connected()) << ik.child().output();
   const tt::RigDescription description = servo_paper_rig();
   ik.describe(description);
-  tt::feedforward::SetpointIk offline{tt::convert::feedforward_model_from(description, 0.0)};
+  tt::ik::SetpointIk offline{tt::convert::feedforward_model_from(description, 0.0)};
 
   // The description may still be on its way when the first setpoint is: start once a setpoint is served.
   std::int64_t stamp = kStartNs;
@@ -193,7 +193,7 @@ TEST(IkProcess, CommandsAlongASmoothPathEqualTheCoresOfflineAnswer) {
     const std::int64_t t = stamp + k * kPeriodNs;
     const std::uint64_t seq = ik.send(t, c, "smooth");
     ASSERT_TRUE(ik.answered(seq)) << k << ": " << ik.child().output();
-    const tt::feedforward::SetpointAnswer expected =
+    const tt::ik::SetpointAnswer expected =
         offline.on_setpoint({.goal_id = "smooth", .stamp_ns = t, .centroid = c, .payload_mass = 0.0});
     ASSERT_TRUE(expected.accepted()) << expected.reason_text;
     ASSERT_TRUE(ik.commands.contains(seq)) << k << ": " << ik.statuses[seq].reason_text();

@@ -299,7 +299,7 @@ TEST(ReplayIntoIk, CommandsEqualTheRecordedCommands) {
   loop.on_data(commands, [&] { commands.take_all([&](const tt::ActuatorCommand& c, const auto&) { got.push_back(c); }); });
   // The description first (transient local, the first message of the recording), then the setpoints at twice
   // their recorded rate. (`--sim-time --lockstep tt/ik/command,tt/ik/status --window 64`, paced on tt-ik's
-  // answers, hung once in a clean-clone CI run and is not used here until that is found.)
+  // answers, waits for an answer to every sample: a lost head of the stream, below, would hang it.)
   ChildProcess replay{{TT_REPLAY_EXE, kRecording.string(), "--topics",
                        std::string{tt::topics::kRigDescription} + "," + std::string{tt::topics::kSetpoint}, "--rate",
                        "2", "--wait-readers", "10", "--profile-file", TT_LOCAL_PROFILE, "--domain",

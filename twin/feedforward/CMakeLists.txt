@@ -3,8 +3,7 @@
 add_library(tt_feedforward
   src/feedforward.cpp
   src/hermite.cpp
-  src/periodic.cpp
-  src/setpoint_ik.cpp)
+  src/periodic.cpp)
 add_library(tt::feedforward ALIAS tt_feedforward)
 target_include_directories(tt_feedforward PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

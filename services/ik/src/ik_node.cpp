@@ -10,8 +10,8 @@
 namespace tt::ik {
 namespace {
 
-tt::IkReason to_msg(feedforward::IkReason reason) {
-  using R = feedforward::IkReason;
+tt::IkReason to_msg(IkReason reason) {
+  using R = IkReason;
   switch (reason) {
     case R::ok: return tt::IK_REASON_OK;
     case R::not_finite: return tt::IK_REASON_NOT_FINITE;
@@ -64,7 +64,7 @@ IkNode::IkNode(dds::Node& node, IkOptions options)
   node_.set_mode(tt::PROCESS_MODE_STARTING, kWaitingText);
   node_.log().info("{} feed-forward in {} time; extra payload {} kg; restart after a {} s gap; waiting for the rig "
                    "description",
-                   feedforward::to_string(options_.core.mode), dds::to_string(node_.clock().base()),
+                   to_string(options_.core.mode), dds::to_string(node_.clock().base()),
                    options_.payload_mass, options_.core.max_gap);
 }
 
@@ -75,7 +75,7 @@ void IkNode::on_descriptions() {
     // Transient local re-delivers it (a restarted rig, a second reader): the same rig keeps the goal going.
     if (description_ && *description_ == d && ik_) return;
     try {
-      feedforward::SetpointIk ik{convert::feedforward_model_from(d, options_.payload_mass), options_.core};
+      SetpointIk ik{convert::feedforward_model_from(d, options_.payload_mass), options_.core};
       ik_.emplace(std::move(ik));
       description_ = d;
       node_.set_mode(tt::PROCESS_MODE_RUNNING, "");
@@ -109,7 +109,7 @@ void IkNode::answer(const tt::Setpoint& setpoint) {
                        no_description_text_, suppressed);
     return;
   }
-  const feedforward::SetpointAnswer a = ik_->on_setpoint({.goal_id = setpoint.goal_id(),
+  const SetpointAnswer a = ik_->on_setpoint({.goal_id = setpoint.goal_id(),
                                                           .stamp_ns = stamp,
                                                           .centroid = convert::centroid_from(setpoint),
                                                           .payload_mass = setpoint.payload_mass()});
@@ -129,7 +129,7 @@ void IkNode::answer(const tt::Setpoint& setpoint) {
     if (rejection_log_.allow(dds::steady_now_ns(), suppressed))
       node_.log().warn("setpoint {} of goal '{}' rejected ({}): {} ({} rejections since the last message; {} "
                        "accepted, {} rejected in all)",
-                       setpoint.header().seq(), setpoint.goal_id(), feedforward::to_string(a.reason), a.reason_text,
+                       setpoint.header().seq(), setpoint.goal_id(), to_string(a.reason), a.reason_text,
                        suppressed, accepted_, rejected_);
   }
   if (a.report) publish_status(setpoint, a.accepted(), to_msg(a.reason), a.reason_text);

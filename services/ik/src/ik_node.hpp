@@ -1,13 +1,13 @@
 #pragma once
 // tt-ik's DDS adapter: RigDescription and Setpoint in, ActuatorCommand and IkStatus out. Nothing here computes a
-// command: tt::feedforward::SetpointIk does (state along a goal, limit checks, which verdicts to report).
+// command: tt::SetpointIk does (state along a goal, limit checks, which verdicts to report).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "tt/dds/node.hpp"
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/IkStatusPubSubTypes.h"
 #include "tt/msgs/RigDescriptionPubSubTypes.h"
@@ -16,7 +16,7 @@
 namespace tt::ik {
 
 struct IkOptions {
-  feedforward::SetpointIkOptions core{};
+  SetpointIkOptions core{};
   double payload_mass{0.0};  ///< carried in addition to the description's payload and each setpoint's [kg]
 };
 
@@ -52,7 +52,7 @@ class IkNode {
   dds::Writer<tt::IkStatusPubSubType> statuses_;
 
   std::optional<tt::RigDescription> description_;  ///< the last one applied (header cleared)
-  std::optional<feedforward::SetpointIk> ik_;       ///< empty until a valid description arrives
+  std::optional<SetpointIk> ik_;       ///< empty until a valid description arrives
   std::string no_description_text_{"no RigDescription received yet (is the rig running?)"};
   /// What tt/health says while STARTING (no valid description); tt-planner quotes it when it refuses a goal.
   static constexpr const char* kWaitingText = "waiting for the rig description";

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     tt::ik::IkOptions options;
-    options.core.mode = tt::feedforward::parse_ik_mode(args.string("--mode", "dynamic"));
+    options.core.mode = tt::ik::parse_ik_mode(args.string("--mode", "dynamic"));
     options.payload_mass = args.number("--payload", 0.0);
     if (options.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
     options.core.max_gap = args.positive("--max-gap", options.core.max_gap);

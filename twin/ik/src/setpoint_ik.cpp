@@ -1,4 +1,4 @@
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,10 @@
 #include "tt/core/limits.hpp"
 #include "tt/core/workspace.hpp"
 
-namespace tt::feedforward {
+namespace tt::ik {
+
+using namespace tt::feedforward;  // the feed-forward this logic runs, setpoint by setpoint
+
 namespace {
 
 // The order in which a rejection names its reason when several limits are broken.
@@ -342,4 +345,4 @@ void SetpointIk::decide_report(const SetpointInput& setpoint, SetpointAnswer& ou
   last_verdict_ = std::move(verdict);
 }
 
-}  // namespace tt::feedforward
+}  // namespace tt::ik

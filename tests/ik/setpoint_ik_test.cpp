@@ -15,9 +15,12 @@
 
 #include "servo_plant.hpp"
 #include "tt/core/kinematics.hpp"
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 
-namespace tt::feedforward {
+namespace tt::ik {
+
+using namespace tt::feedforward;
+
 namespace {
 
 constexpr std::int64_t kPeriodNs = 2'000'000;                 // 500 Hz
@@ -483,4 +486,4 @@ TEST(SetpointIk, ModeNamesAndBadOptions) {
 }
 
 }  // namespace
-}  // namespace tt::feedforward
+}  // namespace tt::ik

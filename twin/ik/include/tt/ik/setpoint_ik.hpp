@@ -2,7 +2,7 @@
 // What tt-ik does with one setpoint, without DDS: keep the feed-forward's state along a goal, turn the setpoint
 // into an actuator command, and refuse it (with the reason) when the command would leave the rig's limits.
 //
-//   tt::feedforward::SetpointIk ik{model_from_description, {.mode = IkMode::dynamic}};   // throws on a bad model
+//   tt::ik::SetpointIk ik{model_from_description, {.mode = IkMode::dynamic}};   // throws on a bad model
 //   for each setpoint:
 //     SetpointAnswer a = ik.on_setpoint({.goal_id = .., .stamp_ns = .., .centroid = .., .payload_mass = ..});
 //     if (a.command) write it;            // present exactly when a.reason == IkReason::ok
@@ -38,7 +38,7 @@
 //   near_singularity  condition number of dl/dr at the pose over condition_number_max
 // Dynamic mode checks lengths, rates, forces, tensions and the condition number at the dynamic pose (the one the
 // command is for); quasi-static mode at the static pose (tt::check_workspace). A hydraulic valve that cannot
-// deliver the motion (Evaluation::saturated) is not a limit of the command: it is accepted and noted.
+// deliver the motion (feedforward::Evaluation::saturated) is not a limit of the command: it is accepted and noted.
 //
 // After construction nothing here throws: on_setpoint() answers internal failures with IkReason::internal.
 
@@ -51,7 +51,7 @@
 #include "tt/core/workspace.hpp"
 #include "tt/feedforward/feedforward.hpp"
 
-namespace tt::feedforward {
+namespace tt::ik {
 
 enum class IkMode {
   dynamic,       ///< step() along the goal (default)
@@ -120,7 +120,7 @@ struct SetpointAnswer {
   bool first_of_goal{false};  ///< its goal id differs from the previous accepted setpoint's
   bool repeated{false};   ///< a repeat of the last accepted setpoint, answered with the same command
   bool report{false};     ///< worth an IkStatus: every rejection; acceptances on a change, a (re)start, a new goal, periodically
-  Evaluation evaluation;  ///< what the feed-forward computed (for logs and tests); meaningless if not_finite
+  feedforward::Evaluation evaluation;  ///< what the feed-forward computed (for logs and tests); meaningless if not_finite
   [[nodiscard]] bool accepted() const { return reason == IkReason::ok; }
 };
 
@@ -128,7 +128,7 @@ class SetpointIk {
  public:
   /// `model`'s payload is the rig's own (RigDescription plus any configured one); each setpoint's payload is added.
   /// Throws std::invalid_argument for an invalid model or options.
-  SetpointIk(FeedForwardModel model, SetpointIkOptions options = {});
+  SetpointIk(feedforward::FeedForwardModel model, SetpointIkOptions options = {});
 
   /// Answers one setpoint; never throws.
   [[nodiscard]] SetpointAnswer on_setpoint(const SetpointInput& setpoint);
@@ -136,26 +136,26 @@ class SetpointIk {
   /// Forget the goal in progress: the next setpoint starts at rest.
   void reset();
 
-  [[nodiscard]] const FeedForwardModel& model() const { return model_; }
+  [[nodiscard]] const feedforward::FeedForwardModel& model() const { return model_; }
   [[nodiscard]] const SetpointIkOptions& options() const { return options_; }
 
  private:
   struct Track {  // the goal being followed (dynamic mode)
     std::string goal_id;
-    std::int64_t t0_ns{0};      // stamp of its first setpoint: PathPoint::time = (stamp - t0) * 1e-9
+    std::int64_t t0_ns{0};      // stamp of its first setpoint: feedforward::PathPoint::time = (stamp - t0) * 1e-9
     std::int64_t last_ns{0};
     double payload_mass{0.0};
-    PathPoint last_point;
-    OrientationState state;
+    feedforward::PathPoint last_point;
+    feedforward::OrientationState state;
     IkCommand last_command;     // what the setpoint at last_ns got (a repeat gets it again)
-    Evaluation last_evaluation;
+    feedforward::Evaluation last_evaluation;
   };
   struct Violation {  // one broken limit as the answer names it
     IkReason reason;
     std::string text;
   };
   struct Step {  // what one setpoint does to the feed-forward
-    Evaluation evaluation;
+    feedforward::Evaluation evaluation;
     Track track;               // the track after it (kept only when the setpoint is accepted)
     bool restarted{false};
     std::string note;          // why it restarted, or that it continues across goals
@@ -164,18 +164,18 @@ class SetpointIk {
   [[nodiscard]] SetpointAnswer answer(const SetpointInput& setpoint);
   /// Why the dynamic feed-forward cannot continue its track with this setpoint; empty when it can.
   [[nodiscard]] std::string restart_reason(const SetpointInput& setpoint, bool first_of_goal) const;
-  [[nodiscard]] Step step_quasi_static(const FeedForwardModel& model, const SetpointInput& setpoint) const;
+  [[nodiscard]] Step step_quasi_static(const feedforward::FeedForwardModel& model, const SetpointInput& setpoint) const;
   /// Throws std::runtime_error when there is no equilibrium to restart from.
-  [[nodiscard]] Step step_dynamic(const FeedForwardModel& model, const SetpointInput& setpoint, bool first_of_goal);
+  [[nodiscard]] Step step_dynamic(const feedforward::FeedForwardModel& model, const SetpointInput& setpoint, bool first_of_goal);
   /// The limits where the rig would rest (any mode) and of the command at the pose it is for.
-  [[nodiscard]] std::vector<Violation> violations(const FeedForwardModel& model, const SetpointInput& setpoint,
+  [[nodiscard]] std::vector<Violation> violations(const feedforward::FeedForwardModel& model, const SetpointInput& setpoint,
                                                   const WorkspaceVerdict& rest, const Step& step) const;
-  [[nodiscard]] const FeedForwardModel& model_with_payload(double payload_mass);
+  [[nodiscard]] const feedforward::FeedForwardModel& model_with_payload(double payload_mass);
   void decide_report(const SetpointInput& setpoint, SetpointAnswer& out);
 
-  FeedForwardModel model_;
+  feedforward::FeedForwardModel model_;
   SetpointIkOptions options_;
-  FeedForwardModel loaded_model_;  // model_ with the payload of the current setpoint
+  feedforward::FeedForwardModel loaded_model_;  // model_ with the payload of the current setpoint
   std::optional<Track> track_;
   bool after_rejection_{false};  // the last setpoint was refused (why the next one starts at rest)
   // Reporting of acceptances: the verdict of the last setpoint and the stamp of the last report.
@@ -183,4 +183,4 @@ class SetpointIk {
   std::int64_t last_report_ns_{0};
 };
 
-}  // namespace tt::feedforward
+}  // namespace tt::ik

@@ -11,10 +11,13 @@
 
 #include "tt/dynamics/dynamics.hpp"
 #include "tt/dynamics/simulator.hpp"
-#include "tt/feedforward/setpoint_ik.hpp"
+#include "tt/ik/setpoint_ik.hpp"
 #include "tt/planning/goal_paths.hpp"
 
-namespace tt::feedforward {
+namespace tt::ik {
+
+using namespace tt::feedforward;
+
 namespace {
 
 constexpr std::int64_t kPeriodNs = 2'000'000;
@@ -171,4 +174,4 @@ TEST(SetpointIkOnCvodeTwin, HydraulicTwinRunsPlannersEq31WithoutSlackWithinHalfA
 }
 
 }  // namespace
-}  // namespace tt::feedforward
+}  // namespace tt::ik
