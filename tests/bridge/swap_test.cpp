@@ -205,12 +205,15 @@ Trace run_eq31(const fs::path& deployment_file, int domain) {
 /// The largest distance between `a` and `b` at the same goal time over [from, to]: each sample of `a` against `b`
 /// interpolated linearly between its two samples around that time (at most 10 ms apart; else not compared).
 /// `compared` counts the samples compared.
+// a(t) against b(t + b_shift), b interpolated linearly between its samples.
 double worst_disagreement(const std::vector<std::pair<double, tt::Vec3>>& a,
-                          const std::vector<std::pair<double, tt::Vec3>>& b, double from, double to, int& compared) {
+                          const std::vector<std::pair<double, tt::Vec3>>& b, double b_shift, double from, double to,
+                          int& compared) {
   double worst = 0.0;
   compared = 0;
-  for (const auto& [t, r] : a) {
-    if (t < from || t > to) continue;
+  for (const auto& [t_a, r] : a) {
+    if (t_a < from || t_a > to) continue;
+    const double t = t_a + b_shift;
     const auto after =
         std::lower_bound(b.begin(), b.end(), t, [](const auto& sample, double x) { return sample.first < x; });
     if (after == b.end() || after == b.begin()) continue;
@@ -243,7 +246,7 @@ TEST(Swap, BridgeDeploymentDiffersFromTheTwinOnlyInItsRigSection) {
 // were starved runs: the command stream up to 100 ms late, tt-twin behind real time):
 constexpr double kTwinTrackingBound = 0.0010;      // [m] servo twin, truth vs path: worst 0.30 mm (starved), else 0.08
 constexpr double kBridgeTrackingBound = 0.0010;    // [m] hydraulic emulator, truth vs path: worst 0.25 mm
-constexpr double kTruthAgreementBound = 0.0010;    // [m] truth vs truth at the same goal time: worst 0.37 mm
+constexpr double kTruthAgreementBound = 0.0010;    // [m] truth vs truth, same point of the ellipse: worst 0.47 mm
 // Each rig's pose estimate (tt::estimation, the model-based one) vs its own truth: worst twin 0.10 mm, bridge
 // 1.99 mm in 4 runs at load 5..6 (the quasi-static estimate was 18.3 mm off on both: the platform sways off A = I).
 constexpr double kTwinEstimateErrorBound = 0.0003;   // [m]
@@ -260,7 +263,8 @@ TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
   const Trace bridge = run_eq31(fs::path(TT_DEPLOYMENTS) / "bridge.json", 109);
   ASSERT_EQ(twin.final_state, "succeeded") << twin.reason;
   ASSERT_EQ(bridge.final_state, "succeeded") << bridge.reason;
-  // The same planner plans the same goal; its lead-in starts at each rig's estimate (um apart).
+  // The same planner plans the same goal; its lead-in starts at each rig's estimate (the bridge's is off its
+  // truth by up to 2 mm: the lead-ins differ by a fraction of a millisecond).
   EXPECT_NEAR(twin.duration, bridge.duration, 1e-3);
   // Each path against its own truth, over periods 2 and 3 (500 Hz: 1000 truth samples and states each).
   // Neither goal is run again whatever happened: a run is judged as measured.
@@ -282,13 +286,16 @@ TEST(Swap, Eq31BothPathsTrackTheSamePathAndAgree) {
   // Like with like, at the same goal time: truth against truth, estimate against estimate.
   int truths = 0;
   int estimates = 0;
-  // Periods 2 and 3, as scored above.
+  // Periods 2 and 3, as scored above. Each lead-in starts at its own rig's estimate, so the two lead-ins differ
+  // in length by up to a millisecond (a millimetre at this speed): the periodic parts are aligned on the goals'
+  // ends, which are the same instant of the ellipse.
   const double from = twin.scored_from + 1.0;
-  const double truth_gap = worst_disagreement(twin.truth, bridge.truth, from, from + 2.0, truths);
-  const double estimate_gap = worst_disagreement(twin.estimate, bridge.estimate, from, from + 2.0, estimates);
-  spdlog::info("eq. 31, twin vs bridge at the same goal time: truth max {:.3f} mm over {} samples, estimate max {:.2f} "
-               "mm over {} samples",
-               truth_gap * 1e3, truths, estimate_gap * 1e3, estimates);
+  const double shift = bridge.duration - twin.duration;
+  const double truth_gap = worst_disagreement(twin.truth, bridge.truth, shift, from, from + 2.0, truths);
+  const double estimate_gap = worst_disagreement(twin.estimate, bridge.estimate, shift, from, from + 2.0, estimates);
+  spdlog::info("eq. 31, twin vs bridge at the same point of the ellipse (lead-ins {:.3f} ms apart): truth max {:.3f} "
+               "mm over {} samples, estimate max {:.2f} mm over {} samples",
+               shift * 1e3, truth_gap * 1e3, truths, estimate_gap * 1e3, estimates);
   EXPECT_GT(truths, static_cast<int>(kSamplesMin));
   EXPECT_GT(estimates, static_cast<int>(kSamplesMin));
   EXPECT_LT(truth_gap, kTruthAgreementBound);
