@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
+#include <stdexcept>
 #include <string>
 #include <utility>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "tt/dds/shutdown.hpp"
 #include "tt/dds/wait_loop.hpp"
@@ -79,22 +83,44 @@ EchoResult run_echo(TopicEchoFactory factory, std::string_view topic, tt::dds::P
   return result;
 }
 
+template <class PubSubType> nlohmann::json decode(std::span<const std::uint8_t> cdr) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload{static_cast<std::uint32_t>(cdr.size())};
+  if (!cdr.empty()) std::memcpy(payload.data, cdr.data(), cdr.size());
+  payload.length = static_cast<std::uint32_t>(cdr.size());
+  PubSubType type;
+  typename PubSubType::type sample;
+  // The generated deserialize throws Fast CDR's NotEnoughMemoryException on short data and returns false on
+  // some other failures; both are the same thing to a caller.
+  bool ok = false;
+  try {
+    ok = type.deserialize(&payload, &sample);
+  } catch (const std::exception&) {
+  }
+  if (!ok) throw std::invalid_argument(std::string{"CDR does not decode as "} + type.getName());
+  return to_json(sample);
+}
+
 struct Entry {
   std::string_view topic;
   TopicEchoFactory factory;
+  CdrToJson decode;
 };
 
+template <class PubSubType> constexpr Entry make_entry(std::string_view topic) {
+  return {topic, &make<PubSubType>, &decode<PubSubType>};
+}
+
 constexpr Entry kEntries[] = {
-    {tt::topics::kRigDescription, &make<tt::RigDescriptionPubSubType>},
-    {tt::topics::kGoal, &make<tt::GoalPubSubType>},
-    {tt::topics::kGoalStatus, &make<tt::GoalStatusPubSubType>},
-    {tt::topics::kSetpoint, &make<tt::SetpointPubSubType>},
-    {tt::topics::kActuatorCommand, &make<tt::ActuatorCommandPubSubType>},
-    {tt::topics::kIkStatus, &make<tt::IkStatusPubSubType>},
-    {tt::topics::kRigState, &make<tt::RigStatePubSubType>},
-    {tt::topics::kRigControl, &make<tt::RigControlPubSubType>},
-    {tt::topics::kTwinTruth, &make<tt::TwinTruthPubSubType>},
-    {tt::topics::kHealth, &make<tt::HealthPubSubType>},
+    make_entry<tt::RigDescriptionPubSubType>(tt::topics::kRigDescription),
+    make_entry<tt::GoalPubSubType>(tt::topics::kGoal),
+    make_entry<tt::GoalStatusPubSubType>(tt::topics::kGoalStatus),
+    make_entry<tt::SetpointPubSubType>(tt::topics::kSetpoint),
+    make_entry<tt::ActuatorCommandPubSubType>(tt::topics::kActuatorCommand),
+    make_entry<tt::IkStatusPubSubType>(tt::topics::kIkStatus),
+    make_entry<tt::RigStatePubSubType>(tt::topics::kRigState),
+    make_entry<tt::RigControlPubSubType>(tt::topics::kRigControl),
+    make_entry<tt::TwinTruthPubSubType>(tt::topics::kTwinTruth),
+    make_entry<tt::HealthPubSubType>(tt::topics::kHealth),
 };
 static_assert(std::size(kEntries) == std::size(tt::topics::kAll), "one echo entry per topic of tt::topics::kAll");
 
@@ -112,6 +138,13 @@ constexpr auto kEchoFunctions = echo_functions(std::make_index_sequence<std::siz
 TopicEchoFactory topic_echo_factory(std::string_view topic) noexcept {
   for (const Entry& entry : kEntries) {
     if (entry.topic == topic) return entry.factory;
+  }
+  return nullptr;
+}
+
+CdrToJson cdr_to_json(std::string_view topic) noexcept {
+  for (const Entry& entry : kEntries) {
+    if (entry.topic == topic) return entry.decode;
   }
   return nullptr;
 }

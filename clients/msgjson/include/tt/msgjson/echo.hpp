@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -61,5 +62,12 @@ using EchoFunction = EchoResult (*)(tt::dds::Participant& participant, const Ech
 
 /// The echo function of `topic` (one of tt::topics::kAll); nullptr for any other name.
 [[nodiscard]] EchoFunction echo_topic(std::string_view topic) noexcept;
+
+/// A sample of the topic's type from its serialized CDR (encapsulation header included), as JSON; throws
+/// std::invalid_argument when the bytes do not decode as that type.
+using CdrToJson = nlohmann::json (*)(std::span<const std::uint8_t> cdr);
+
+/// The decoder of `topic` (one of tt::topics::kAll, without prefix); nullptr for any other name.
+[[nodiscard]] CdrToJson cdr_to_json(std::string_view topic) noexcept;
 
 }  // namespace tt::msgjson
