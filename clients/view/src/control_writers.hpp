@@ -1,8 +1,8 @@
 #pragma once
 // --allow-control: what a client may publish, written as ttctl writes it (clients/ttctl/rig.cpp, goal.cpp):
 // a RigControl on tt/rig/control, a Goal on tt/plan/goal, from tt::msgjson's JSON, stamped with the wall clock
-// (header.seq and writer_id by the writer). In a participant of its own: a typed writer beside the raw
-// readers of the same types would clash in one participant (tt/record/raw.hpp).
+// (header.seq and writer_id by the writer). In the node's participant, not the raw readers' one: a typed
+// writer beside a raw reader of its type would clash in one participant (tt/record/raw.hpp).
 
 #include <optional>
 #include <set>
@@ -19,7 +19,7 @@ namespace tt::view {
 class ControlWriters {
  public:
   /// Writers of `prefix`/tt/rig/control and `prefix`/tt/plan/goal (no prefix when empty). Throws DdsError.
-  ControlWriters(const tt::dds::DdsOptions& dds, const std::string& prefix);
+  ControlWriters(tt::dds::Participant& participant, const std::string& prefix);
 
   /// The topics a client may publish on (SessionOptions::publishable_topics).
   [[nodiscard]] std::set<std::string, std::less<>> topics() const;
@@ -28,7 +28,6 @@ class ControlWriters {
   [[nodiscard]] std::optional<std::string> publish(const ClientPublish& request);
 
  private:
-  tt::dds::Participant participant_;
   tt::dds::Writer<tt::RigControlPubSubType> rig_control_;
   tt::dds::Writer<tt::GoalPubSubType> goals_;
 };

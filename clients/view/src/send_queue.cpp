@@ -8,6 +8,10 @@ namespace tt::view {
 SendQueue::SendQueue(std::size_t max_frames, std::size_t max_bytes) : max_frames_{max_frames}, max_bytes_{max_bytes} {}
 
 void SendQueue::push(QueuedFrame frame) {
+  if (frame.bytes.size() > max_bytes_) {  // it could never be sent whole: keep what is queued instead
+    ++dropped_;
+    return;
+  }
   const ChannelId channel = frame.channel;
   bytes_ += frame.bytes.size();
   frames_.push_back(std::move(frame));

@@ -28,12 +28,13 @@ std::vector<Source> sources_of(const std::vector<TappedTopic>& topics) {
   return out;
 }
 
-TopicTaps::TopicTaps(tt::dds::Node& node, const std::vector<TappedTopic>& topics, Gateway& gateway)
-    : gateway_{gateway}, log_{node.log()} {
+TopicTaps::TopicTaps(tt::dds::Node& node, const tt::dds::DdsOptions& dds, const std::vector<TappedTopic>& topics,
+                     Gateway& gateway)
+    : participant_{dds, "tt-view (readers)"}, gateway_{gateway}, log_{node.log()} {
   for (const TappedTopic& t : topics) {
     const tt::msgjson::CdrToJson to_json = tt::msgjson::cdr_to_json(t.type->topic);
     if (to_json == nullptr) throw std::logic_error("tt::msgjson has no decoder of " + std::string{t.type->topic});
-    taps_.push_back({std::make_unique<tt::record::RawReader>(node.participant(), *t.type, t.name,
+    taps_.push_back({std::make_unique<tt::record::RawReader>(participant_, *t.type, t.name,
                                                               std::string{t.type->topic}),
                      to_json});
   }

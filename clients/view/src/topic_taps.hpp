@@ -1,6 +1,8 @@
 #pragma once
 // The DDS side of tt-view: a raw reader of every served topic on the node's wait loop, each sample handed to
-// the gateway as the bytes that came off the wire (tt::record's raw readers and topic table).
+// the gateway as the bytes that came off the wire (tt::record's raw readers and topic table). The readers have
+// a participant of their own: the node's registers typed types (its Health writer, the control writers), and
+// a raw reader cannot share a participant with a typed endpoint of its type (tt/record/raw.hpp).
 
 #include <memory>
 #include <string>
@@ -28,8 +30,10 @@ struct TappedTopic {
 
 class TopicTaps {
  public:
-  /// Creates the readers (QoS of the unprefixed topic's profile) and attaches them to the node's loop.
-  TopicTaps(tt::dds::Node& node, const std::vector<TappedTopic>& topics, Gateway& gateway);
+  /// Creates the participant and the readers (QoS of the unprefixed topic's profile), and attaches them to the
+  /// node's loop. Throws DdsError.
+  TopicTaps(tt::dds::Node& node, const tt::dds::DdsOptions& dds, const std::vector<TappedTopic>& topics,
+            Gateway& gateway);
 
  private:
   struct Tap {
@@ -39,6 +43,7 @@ class TopicTaps {
   };
   void drain(std::size_t source);
 
+  tt::dds::Participant participant_;
   Gateway& gateway_;
   spdlog::logger& log_;
   std::vector<Tap> taps_;

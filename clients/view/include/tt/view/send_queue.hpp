@@ -27,7 +27,8 @@ class SendQueue {
 
   /// Appends `frame`. While the queue is over a bound, the oldest frame of the same channel is dropped (a
   /// fast topic is down-sampled to its newest samples, and a slow one, such as a goal status, keeps its
-  /// place), or, when the queue holds none of that channel, the oldest frame.
+  /// place), or, when the queue holds none of that channel, the oldest frame. A frame larger than the byte
+  /// bound is dropped at once.
   void push(QueuedFrame frame);
   /// The oldest frame, removed; nullopt when empty.
   [[nodiscard]] std::optional<QueuedFrame> pop();
