@@ -93,8 +93,10 @@ TEST(MessageData, FrameIsOpcodeSubscriptionTimeThenThePayloadAsItIs) {
 }
 
 TEST_F(SessionTest, SubscribeThenUnsubscribe) {
-  EXPECT_TRUE(read_only_.on_text(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1},{"id":8,"channelId":2}]})")
-                  .replies.empty());
+  const SessionOutput out =
+      read_only_.on_text(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1},{"id":8,"channelId":2}]})");
+  EXPECT_TRUE(out.replies.empty());
+  EXPECT_EQ(out.subscribed, (std::vector<ChannelId>{1, 2}));
   EXPECT_EQ(read_only_.subscription_of(1), 7U);
   EXPECT_EQ(read_only_.subscription_of(2), 8U);
   EXPECT_FALSE(read_only_.subscription_of(3));
@@ -120,6 +122,7 @@ TEST_F(SessionTest, SubscribingToAnUnknownChannelIsAnErrorAndTheOthersStillSubsc
   expect_error(read_only_.on_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":99},{"id":2,"channelId":1}]})"),
                "no channel 99");
   EXPECT_EQ(read_only_.subscription_of(1), 2U);
+  EXPECT_FALSE(read_only_.subscription_of(99));
 }
 
 TEST_F(SessionTest, SubscriptionIdsAndChannelsAreUsedOnce) {

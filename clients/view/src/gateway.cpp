@@ -18,6 +18,7 @@ Gateway::Gateway(std::vector<Source> sources, GatewayOptions options, WebFiles w
       web_{std::move(web)},
       publish_{std::move(publish)},
       log_{std::move(log)},
+      latched_(sources_.size()),
       socket_{options_.socket,
               SocketEvents{[this](ClientId id, const std::string& remote, const std::string& subprotocol) {
                              on_open(id, remote, subprotocol);
@@ -34,6 +35,12 @@ void Gateway::publish(std::size_t source, std::uint64_t receive_time_ns, std::sp
                       const std::function<std::string()>& to_json) {
   std::optional<std::string> json;
   std::lock_guard lock{mutex_};
+  if (sources_[source].latched) {
+    json = to_json();
+    std::deque<Latched>& kept = latched_[source];
+    kept.push_back({receive_time_ns, {cdr.begin(), cdr.end()}, *json});
+    if (kept.size() > kLatchedDepth) kept.pop_front();
+  }
   for (auto& [id, client] : clients_) {
     bool queued = false;
     if (const auto sub = client.session.subscription_of(cdr_channel(source))) {
@@ -46,11 +53,25 @@ void Gateway::publish(std::size_t source, std::uint64_t receive_time_ns, std::sp
       client.queue.push({json_channel(source), message_data_frame(*sub, receive_time_ns, {text, json->size()})});
       queued = true;
     }
-    if (queued && !client.drain_posted) {
-      client.drain_posted = true;
-      socket_.post([this, id = id] { drain(id); });
-    }
+    if (queued) post_drain(id, client);
   }
+}
+
+void Gateway::post_drain(ClientId id, Client& client) {
+  if (client.drain_posted) return;
+  client.drain_posted = true;
+  socket_.post([this, id] { drain(id); });
+}
+
+void Gateway::replay_latched(ClientId id, Client& client, ChannelId channel) {
+  const Channel& c = channels_[channel - 1];  // ids are 1, 2, ... in table order (make_channels)
+  const SubscriptionId sub = *client.session.subscription_of(channel);
+  for (const Latched& l : latched_[c.source]) {
+    const auto* json = reinterpret_cast<const std::uint8_t*>(l.json.data());
+    client.queue.push({channel, c.encoding == Encoding::cdr ? message_data_frame(sub, l.receive_time_ns, l.cdr)
+                                                            : message_data_frame(sub, l.receive_time_ns, {json, l.json.size()})});
+  }
+  if (!latched_[c.source].empty()) post_drain(id, client);
 }
 
 void Gateway::drain(ClientId id) {
@@ -122,6 +143,7 @@ void Gateway::on_message(ClientId id, const std::string& data, bool binary) {
     Session& session = it->second.session;
     out = binary ? session.on_binary({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()})
                  : session.on_text(data);
+    for (const ChannelId channel : out.subscribed) replay_latched(id, it->second, channel);
   }
   if (out.publish) {
     if (const std::optional<std::string> refused = publish_(*out.publish)) {

@@ -5,6 +5,7 @@
 // their buffers are below a limit, dropping clients that stay behind, the HTTP page.
 
 #include <chrono>
+#include <deque>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -78,6 +79,17 @@ class Gateway {
   void drain(ClientId id);
   void drain_all_and_report();
   void reply(ClientId id, const std::vector<std::string>& texts);
+  /// Queues the latched samples of `channel` for a client that just subscribed to it (under mutex_).
+  void replay_latched(ClientId id, Client& client, ChannelId channel);
+  void post_drain(ClientId id, Client& client);
+
+  /// A sample of a latched source, kept for late subscribers.
+  struct Latched {
+    std::uint64_t receive_time_ns;
+    std::vector<std::uint8_t> cdr;
+    std::string json;
+  };
+  static constexpr std::size_t kLatchedDepth = 32;  // per source: the latest description, recent goal statuses
 
   std::vector<Source> sources_;
   std::vector<Channel> channels_;
@@ -87,6 +99,7 @@ class Gateway {
   std::shared_ptr<spdlog::logger> log_;
   std::mutex mutex_;  // guards clients_: the DDS thread queues, the I/O thread drains and runs sessions
   std::map<ClientId, Client> clients_;
+  std::vector<std::deque<Latched>> latched_;  // by source; empty for volatile sources
   SocketServer socket_;
 };
 

@@ -181,6 +181,7 @@ void Session::subscribe(const json& message, SessionOutput& out) {
     } else {
       subscriptions_[*id] = *channel_id;
       by_channel_[*channel_id] = *id;
+      out.subscribed.push_back(*channel_id);
     }
   }
 }

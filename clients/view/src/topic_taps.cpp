@@ -20,10 +20,11 @@ std::vector<TappedTopic> tapped_topics(const std::string& prefix) {
   return out;
 }
 
-std::vector<Source> sources_of(const std::vector<TappedTopic>& topics) {
+std::vector<Source> sources_of(tt::dds::Participant& participant, const std::vector<TappedTopic>& topics) {
   std::vector<Source> out;
   for (const TappedTopic& t : topics) {
-    out.push_back({t.name, std::string{t.type->type_name}, tt::record::self_contained_idl(t.type->idl_file)});
+    const bool latched = tt::record::is_transient_local(tt::record::qos_metadata(participant, std::string{t.type->topic}));
+    out.push_back({t.name, std::string{t.type->type_name}, tt::record::self_contained_idl(t.type->idl_file), latched});
   }
   return out;
 }

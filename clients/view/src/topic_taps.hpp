@@ -25,8 +25,9 @@ struct TappedTopic {
 
 /// Every tt/ topic, then, with a non-empty `prefix`, every PREFIX/tt/ topic.
 [[nodiscard]] std::vector<TappedTopic> tapped_topics(const std::string& prefix);
-/// The gateway's sources for `topics`, in the same order: name, type name and self-contained IDL.
-[[nodiscard]] std::vector<Source> sources_of(const std::vector<TappedTopic>& topics);
+/// The gateway's sources for `topics`, in the same order: name, type name, self-contained IDL, and whether the
+/// topic's QoS profile in `participant`'s XML is transient-local.
+[[nodiscard]] std::vector<Source> sources_of(tt::dds::Participant& participant, const std::vector<TappedTopic>& topics);
 
 class TopicTaps {
  public:

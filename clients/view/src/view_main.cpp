@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
 
     const std::vector<tt::view::TappedTopic> topics = tt::view::tapped_topics(options.topic_prefix);
     tt::view::Gateway gateway{
-        tt::view::sources_of(topics), gateway_options(options, ctx.dds, control ? &*control : nullptr),
+        tt::view::sources_of(node.participant(), topics), gateway_options(options, ctx.dds, control ? &*control : nullptr),
         tt::view::WebFiles{options.web_dir.empty() ? std::filesystem::path{TT_VIEW_WEB_DIR} : options.web_dir},
         [&control](const tt::view::ClientPublish& request) -> std::optional<std::string> {
           if (!control) return "control is off (tt-view was started without --allow-control)";

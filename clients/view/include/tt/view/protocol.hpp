@@ -35,6 +35,9 @@ struct Source {
   std::string topic;        ///< DDS topic name, with any shadow prefix: "tt/rig/state", "shadow/tt/rig/state"
   std::string schema_name;  ///< DDS type name: "tt::RigState"
   std::string schema;       ///< self-contained OMG IDL of the type (tt::record::self_contained_idl)
+  /// Transient-local in DDS (tt/rig/description, tt/plan/goal_status): a client that subscribes late gets the
+  /// latest samples at once, as a late DDS reader would.
+  bool latched{false};
 };
 
 enum class Encoding { cdr, json };
@@ -88,9 +91,11 @@ struct SessionOptions {
   std::size_t max_message_bytes{64 * 1024};
 };
 
-/// What the client's message leads to: text frames back to it (statuses), and at most one publish.
+/// What the client's message leads to: text frames back to it (statuses), the channels it subscribed to now,
+/// and at most one publish.
 struct SessionOutput {
   std::vector<std::string> replies;
+  std::vector<ChannelId> subscribed;
   std::optional<ClientPublish> publish;
 };
 

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# tt-view against the live loop: tt-twin, tt-ik and tt-planner (`local` profile, wall clock) with tt-view on
+# 127.0.0.1:PORT, started by tt-launch; this script is also the deployment's task, which enables the rig, sends
+# an eq. 31 circle and runs one check while the goal runs. The checks compare what tt-view serves with what an
+# independent reader (`ttctl echo`) saw of the same samples, matched by header.seq, so they hold whatever the
+# goal's fate: on a loaded machine the loop may miss a deadline and fault, and the twin goes on publishing.
+#   client  tests/view/js/check_view.js compare: Foxglove's client and decoders against `ttctl echo`
+#   abuse   tests/view/js/check_view.js abuse: bad client messages each get their error; the server goes on
+#   page    headless Chromium loads the page (--dump-dom after a virtual-time budget); what it shows, read
+#           back from the page's probe, must match the rig: the centroid drawn and the mode shown are those of
+#           the RigState `ttctl echo` printed with the drawn seq; the plots have points up to that sample
+# Usage: view_test.sh CASE BIN_DIR SOURCE_DIR DOMAIN PORT OUT_DIR
+# Exit 77 (a skip, with TT_ALLOW_SKIP=1 only) when node, its packages or chromium are missing.
+set -euo pipefail
+[ "${1:-}" = --task ] && { task=1; shift; } || task=0
+case_name="$1" bin="$2" src="$3" domain="$4" port="$5" out="$6"
+js="$src/tests/view/js"
+url="ws://127.0.0.1:$port"
+
+missing() {
+  if [ "${TT_ALLOW_SKIP:-0}" = 1 ]; then echo "view_test: SKIP: $1"; exit 77; fi
+  echo "view_test: FAIL: $1 (deploy/setup.sh installs it; TT_ALLOW_SKIP=1 makes this a skip)" >&2
+  exit 1
+}
+
+# ------------------------------------------------------------------------------------- the task's checks
+
+# tt-view accepts connections once it is up (a bounded wait for a process start, not a retry of a check).
+wait_for_view() {
+  for _ in $(seq 1 100); do
+    (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null && return 0
+    sleep 0.1
+  done
+  echo "view_test: tt-view did not answer on 127.0.0.1:$port within 10 s" >&2
+  return 1
+}
+
+start_goal() {
+  "$bin/ttctl" rig enable --timeout 10 >/dev/null
+  "$bin/ttctl" goal circle --period 2 --periods 30 --wait-ready 10 --timeout 10 >/dev/null
+}
+
+# The page's probe as Chromium shows it after 3 s of the page's (virtual) time. No sandbox: the tests run as
+# root. A profile of its own: a Chromium still running with the default one would be handed the URL instead.
+# Niced: Chromium's start-up takes both cores of a small machine for seconds, which would starve the loop into
+# its watchdog faults (no command for 0.2 s) instead of testing the page.
+page_probe() {
+  rm -rf "$out/chromium-profile"
+  nice -n 19 chromium --headless --no-sandbox --disable-gpu --user-data-dir="$out/chromium-profile" \
+    --window-size=1340,960 --virtual-time-budget=3000 \
+    --dump-dom "http://127.0.0.1:$port/" 2>"$out/chromium.log" |
+    sed -n 's:.*<output id="probe" class="probe">\(.*\)</output>.*:\1:p' | sed 's/&quot;/"/g'
+}
+
+check_page() {
+  "$bin/ttctl" echo tt/rig/state --duration 120 --timeout 10 >"$out/echo.jsonl" &
+  local echo_pid=$! probe seq sample
+  probe="$(page_probe)"
+  kill -INT "$echo_pid"
+  wait "$echo_pid" || true
+  echo "probe: $probe"
+  [ -n "$probe" ] || { echo "view_test: the page's probe is empty (see $out/chromium.log)" >&2; return 1; }
+  jq -e '.connected and .messages > 0 and .frames > 0 and .drawn != null' <<<"$probe" >/dev/null ||
+    { echo "view_test: the page drew no RigState" >&2; return 1; }
+  seq="$(jq -r .drawn.seq <<<"$probe")"
+  sample="$(grep -F "\"seq\":$seq,\"stamp_ns\"" "$out/echo.jsonl" || true)"
+  [ -n "$sample" ] || { echo "view_test: ttctl echo printed no RigState of seq $seq (the one drawn)" >&2; return 1; }
+  # What a person sees: the platform where the rig reported it, the rig's mode, plots up to that sample.
+  jq -e --argjson probe "$probe" '
+    .position_estimate_base == $probe.drawn.centroid and .mode == $probe.mode
+    and ([$probe.plots.length, $probe.plots.force, $probe.plots.tension] | all(.points > 10))
+    and (.header.stamp_ns / 1e9 - $probe.plots.length.last_t) as $lag | $lag >= 0 and $lag < 0.05' \
+    <<<"$sample" >/dev/null ||
+    { echo "view_test: the page does not show RigState $seq as ttctl echo printed it: $sample" >&2; return 1; }
+  echo "page: drew RigState seq $seq as ttctl echo printed it; mode $(jq -r .mode <<<"$probe")"
+}
+
+if [ "$task" = 1 ]; then
+  wait_for_view
+  start_goal
+  # The checkers are niced: on a small, loaded machine their start-up must not starve the loop under test.
+  case "$case_name" in
+    client) nice -n 19 node "$js/check_view.js" compare "$url" "$bin/ttctl" 400 ;;
+    abuse) nice -n 19 node "$js/check_view.js" abuse "$url" ;;
+    page) check_page ;;
+  esac
+  exit
+fi
+
+# --------------------------------------------------------------------------- set-up: what the case needs
+
+case "$case_name" in
+  client|abuse)
+    command -v node >/dev/null || missing "node is not installed"
+    [ -d "$js/node_modules/@foxglove/ws-protocol" ] || missing "tests/view/js/node_modules (npm ci in tests/view/js)"
+    ;;
+  page) command -v chromium >/dev/null || missing "chromium is not installed" ;;
+  *) echo "view_test: unknown case '$case_name' (client, abuse, page)" >&2; exit 2 ;;
+esac
+command -v jq >/dev/null || missing "jq is not installed"
+mkdir -p "$out"
+deployment="$out/deployment.json"
+jq -n --arg src "$src" --argjson domain "$domain" --arg port "$port" --arg me "$(realpath "$0")" \
+      --arg case "$case_name" --arg bin "$bin" --arg out "$out" '{
+  name: "view-test-\($case)",
+  description: "tt-view beside the wall-clock loop; the task runs one check of tests/view/view_test.sh",
+  profile_file: "\($src)/deploy/profiles/local.xml", profile: "tt_local", domain_id: $domain, time_base: "wall",
+  mechanism: "\($src)/deploy/mechanism/paper_rig.json",
+  rig: {backend: "twin", processes: [{name: "twin", executable: "tt-twin", args: ["--actuator", "servo", "--start", "0,0,0.5"]}]},
+  processes: [
+    {name: "ik", executable: "tt-ik", args: ["--mode", "dynamic"]},
+    {name: "planner", executable: "tt-planner"},
+    {name: "view", executable: "tt-view", args: ["--listen", "127.0.0.1:\($port)"]},
+    {name: "check", executable: "bash", task: true, start_delay_s: 1.0, args: [$me, "--task", $case, $bin, $src, "\($domain)", $port, $out]}
+  ]}' >"$deployment"
+exec "$bin/tt-launch" "$deployment"
