@@ -12,22 +12,26 @@ packages=(
   libmodbus-dev
   iproute2 util-linux python3 jq
   libzstd-dev liblz4-dev nodejs
+  libwebsocketpp-dev libasio-dev chromium
   clang libclang-rt-14-dev
   openssl tcpdump
 )
 
-# The independent MCAP reader of tests/record (Foxglove's npm packages, pinned by its package-lock.json).
+# The Node programs of the tests, each pinned by its package-lock.json: tests/record/js (the independent MCAP
+# reader) and tests/view/js (the Foxglove WebSocket client of tt-view), both Foxglove's npm packages.
 # Offline-safe: nothing to do when node_modules matches the lock file; skipped with a note when node is absent.
-npm_reader() {
-  local dir; dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/record/js"
-  command -v node >/dev/null || { echo "setup: node missing: the record tests will skip the independent reader"; return 0; }
+npm_packages() {
+  local root; root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  command -v node >/dev/null || { echo "setup: node missing: the record and view tests that need it fail (TT_ALLOW_SKIP=1: skip)"; return 0; }
   command -v npm >/dev/null || "${as_root[@]}" apt-get install -y -q --no-install-recommends npm
-  # npm writes node_modules/.package-lock.json after an install: newer than the lock file means current.
-  if [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then
-    echo "setup: tests/record/js node_modules up to date"
-  else
-    (cd "$dir" && npm ci --no-audit --no-fund)
-  fi
+  for folder in tests/record/js tests/view/js; do
+    # npm writes node_modules/.package-lock.json after an install: newer than the lock file means current.
+    if [ "$root/$folder/node_modules/.package-lock.json" -nt "$root/$folder/package-lock.json" ]; then
+      echo "setup: $folder node_modules up to date"
+    else
+      (cd "$root/$folder" && npm ci --no-audit --no-fund)
+    fi
+  done
 }
 as_root=()
 if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null; then as_root=(sudo); fi
@@ -38,7 +42,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
-  npm_reader
+  npm_packages
   exit 0
 fi
 
@@ -51,4 +55,4 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 "${as_root[@]}" apt-get update -q
 "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-npm_reader
+npm_packages
