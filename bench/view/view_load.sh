@@ -6,17 +6,23 @@
 # setpoint -> command -> state p50/p99 and, with the view, what the clients received and tt-view's CPU time.
 # Run it as root inside a private network namespace:
 #   unshare --net bash -c 'ip link set lo up && bench/view/view_load.sh build 3 10'
-# Usage: view_load.sh BUILD_DIR [PAIRS=3] [CLIENTS=10]; DDS domains 226 (ping-pong, unused) and 227 (the
-# loop), TCP port 18790.
+# Usage: [NICE=N] view_load.sh BUILD_DIR [PAIRS=3] [CLIENTS=10]; NICE (default 0): the niceness tt-view and
+# the clients run at. DDS domains 226 (ping-pong, unused) and 227 (the loop), TCP port 18790. The logs of a
+# failed loop run stay in the work directory, which is then kept.
 set -euo pipefail
 build="$(realpath "$1")" pairs="${2:-3}" clients="${3:-10}"
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 work="$(mktemp -d /tmp/view-load-XXXXXX)"
-trap 'rm -rf "$work"' EXIT
-domain=226 port=18790
+failed=0
+trap '[ "$failed" = 0 ] && rm -rf "$work"' EXIT
+domain=226 port=18790 nice="${NICE:-0}"
 
 run_bench() {  # $1: label
-  "$build/bin/bench_loop_latency" --domain "$domain" --no-pingpong --periods 5 >"$work/$1.log" 2>&1
+  "$build/bin/bench_loop_latency" --domain "$domain" --no-pingpong --periods 5 >"$work/$1.log" 2>&1 || {
+    failed=1
+    echo "failed failed"
+    return
+  }
   read -r p50 p99 < <(awk '/loop setpoint -> command -> state/ {print $(NF-3), $(NF-2)}' "$work/$1.log")
   echo "$p50 $p99"
 }
@@ -26,11 +32,11 @@ for i in $(seq 1 "$pairs"); do
   read -r p50 p99 < <(run_bench "without-$i")
   printf '%-8s %-5s %10s %10s\n' "$i" no "$p50" "$p99"
 
-  "$build/bin/tt-view" --listen "127.0.0.1:$port" --domain $((domain + 1)) >"$work/view-$i.log" 2>&1 &
+  nice -n "$nice" "$build/bin/tt-view" --listen "127.0.0.1:$port" --domain $((domain + 1)) >"$work/view-$i.log" 2>&1 &
   view=$!
   for _ in $(seq 1 100); do (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null && break; sleep 0.1; done
   # The clients' CPU time (bash's `time`): they share the machine's cores with the loop.
-  ( TIMEFORMAT='%U %S'; { time node "$src/tests/view/js/subscribe_all.js" "ws://127.0.0.1:$port" "$clients" 14 \
+  ( TIMEFORMAT='%U %S'; { time nice -n "$nice" node "$src/tests/view/js/subscribe_all.js" "ws://127.0.0.1:$port" "$clients" 14 \
       >"$work/clients-$i.json"; } 2>"$work/clients-$i.time" ) &
   load=$!
   sleep 1  # the clients connected and subscribed before the loop starts
@@ -44,3 +50,4 @@ for i in $(seq 1 "$pairs"); do
     "$cpu" "$(awk '{printf "%.1f", $1 + $2}' "$work/clients-$i.time")" "$(grep -c 'dropped since' "$work/view-$i.log" || true)"
 done
 bash "$src/tests/dds/clean_shm.sh" "$domain" $((domain + 1)) >/dev/null
+[ "$failed" = 0 ] || echo "a loop run failed: its log is in $work"

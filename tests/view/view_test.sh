@@ -6,6 +6,8 @@
 # goal's fate: on a loaded machine the loop may miss a deadline and fault, and the twin goes on publishing.
 #   client  tests/view/js/check_view.js compare: Foxglove's client and decoders against `ttctl echo`
 #   abuse   tests/view/js/check_view.js abuse: bad client messages each get their error; the server goes on
+#   control tt-view --allow-control; check_view.js control: refused requests get errors, an e-stop sent by a
+#           Foxglove client reaches the rig, which `ttctl rig state` then reports in estop
 #   page    headless Chromium loads the page (--dump-dom after a virtual-time budget); what it shows, read
 #           back from the page's probe, must match the rig: the centroid drawn and the mode shown are those of
 #           the RigState `ttctl echo` printed with the drawn seq; the plots have points up to that sample
@@ -82,6 +84,11 @@ if [ "$task" = 1 ]; then
   case "$case_name" in
     client) nice -n 19 node "$js/check_view.js" compare "$url" "$bin/ttctl" 400 ;;
     abuse) nice -n 19 node "$js/check_view.js" abuse "$url" ;;
+    control)
+      nice -n 19 node "$js/check_view.js" control "$url"
+      "$bin/ttctl" rig state --timeout 10 | jq -e '.state.mode == "estop"' >/dev/null ||
+        { echo "view_test: ttctl rig state does not report the e-stop sent through tt-view" >&2; exit 1; }
+      echo "control: the rig is in estop, as requested through tt-view" ;;
     page) check_page ;;
   esac
   exit
@@ -90,18 +97,20 @@ fi
 # --------------------------------------------------------------------------- set-up: what the case needs
 
 case "$case_name" in
-  client|abuse)
+  client|abuse|control)
     command -v node >/dev/null || missing "node is not installed"
     [ -d "$js/node_modules/@foxglove/ws-protocol" ] || missing "tests/view/js/node_modules (npm ci in tests/view/js)"
     ;;
   page) command -v chromium >/dev/null || missing "chromium is not installed" ;;
-  *) echo "view_test: unknown case '$case_name' (client, abuse, page)" >&2; exit 2 ;;
+  *) echo "view_test: unknown case '$case_name' (client, abuse, control, page)" >&2; exit 2 ;;
 esac
 command -v jq >/dev/null || missing "jq is not installed"
 mkdir -p "$out"
 deployment="$out/deployment.json"
+view_args='["--listen", "127.0.0.1:'"$port"'"]'
+[ "$case_name" = control ] && view_args='["--listen", "127.0.0.1:'"$port"'", "--allow-control"]'
 jq -n --arg src "$src" --argjson domain "$domain" --arg port "$port" --arg me "$(realpath "$0")" \
-      --arg case "$case_name" --arg bin "$bin" --arg out "$out" '{
+      --arg case "$case_name" --arg bin "$bin" --arg out "$out" --argjson view_args "$view_args" '{
   name: "view-test-\($case)",
   description: "tt-view beside the wall-clock loop; the task runs one check of tests/view/view_test.sh",
   profile_file: "\($src)/deploy/profiles/local.xml", profile: "tt_local", domain_id: $domain, time_base: "wall",
@@ -110,7 +119,7 @@ jq -n --arg src "$src" --argjson domain "$domain" --arg port "$port" --arg me "$
   processes: [
     {name: "ik", executable: "tt-ik", args: ["--mode", "dynamic"]},
     {name: "planner", executable: "tt-planner"},
-    {name: "view", executable: "tt-view", args: ["--listen", "127.0.0.1:\($port)"]},
+    {name: "view", executable: "tt-view", args: $view_args},
     {name: "check", executable: "bash", task: true, start_delay_s: 1.0, args: [$me, "--task", $case, $bin, $src, "\($domain)", $port, $out]}
   ]}' >"$deployment"
 exec "$bin/tt-launch" "$deployment"

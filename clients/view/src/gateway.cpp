@@ -26,7 +26,10 @@ Gateway::Gateway(std::vector<Source> sources, GatewayOptions options, WebFiles w
                            [this](ClientId id, const std::string& data, bool binary) { on_message(id, data, binary); },
                            [this](ClientId id) { on_close(id); },
                            [this](const std::string& path) { return web_.get(path); }}} {
-  socket_.every(kHousekeepingPeriod, [this] { drain_all_and_report(); });
+  socket_.every(kHousekeepingPeriod, [this] {
+    report_drops();
+    drain_all();
+  });
 }
 
 void Gateway::run() { socket_.run(); }
@@ -53,17 +56,17 @@ void Gateway::publish(std::size_t source, std::uint64_t receive_time_ns, std::sp
       client.queue.push({json_channel(source), message_data_frame(*sub, receive_time_ns, {text, json->size()})});
       queued = true;
     }
-    if (queued) post_drain(id, client);
+    if (queued) post_drain();
   }
 }
 
-void Gateway::post_drain(ClientId id, Client& client) {
-  if (client.drain_posted) return;
-  client.drain_posted = true;
-  socket_.post([this, id] { drain(id); });
+void Gateway::post_drain() {
+  if (drain_posted_) return;
+  drain_posted_ = true;
+  socket_.post([this] { drain_all(); });
 }
 
-void Gateway::replay_latched(ClientId id, Client& client, ChannelId channel) {
+void Gateway::replay_latched(Client& client, ChannelId channel) {
   const Channel& c = channels_[channel - 1];  // ids are 1, 2, ... in table order (make_channels)
   const SubscriptionId sub = *client.session.subscription_of(channel);
   for (const Latched& l : latched_[c.source]) {
@@ -71,7 +74,7 @@ void Gateway::replay_latched(ClientId id, Client& client, ChannelId channel) {
     client.queue.push({channel, c.encoding == Encoding::cdr ? message_data_frame(sub, l.receive_time_ns, l.cdr)
                                                             : message_data_frame(sub, l.receive_time_ns, {json, l.json.size()})});
   }
-  if (!latched_[c.source].empty()) post_drain(id, client);
+  if (!latched_[c.source].empty()) post_drain();
 }
 
 void Gateway::drain(ClientId id) {
@@ -81,7 +84,6 @@ void Gateway::drain(ClientId id) {
     const auto it = clients_.find(id);
     if (it == clients_.end()) return;
     Client& client = it->second;
-    client.drain_posted = false;
     const std::size_t buffered = socket_.buffered_bytes(id);
     std::size_t room = buffered < options_.socket_buffer_bytes ? options_.socket_buffer_bytes - buffered : 0;
     while (!client.queue.empty() && room > 0) {
@@ -101,24 +103,28 @@ void Gateway::drain(ClientId id) {
   for (const QueuedFrame& frame : batch) socket_.send(id, frame.bytes, true);
 }
 
-void Gateway::drain_all_and_report() {
+void Gateway::drain_all() {
   std::vector<ClientId> ids;
   {
     std::lock_guard lock{mutex_};
-    const auto now = std::chrono::steady_clock::now();
-    for (auto& [id, client] : clients_) {
-      ids.push_back(id);
-      const std::uint64_t dropped = client.queue.dropped();
-      if (dropped > client.dropped_reported && now - client.last_drop_report >= options_.drop_report_period) {
-        log_->warn("client {} ({}) is slow: {} frames dropped since the last report (down-sampled, newest kept "
-                   "per channel)",
-                   id, client.remote, dropped - client.dropped_reported);
-        client.dropped_reported = dropped;
-        client.last_drop_report = now;
-      }
-    }
+    drain_posted_ = false;
+    for (const auto& [id, client] : clients_) ids.push_back(id);
   }
   for (const ClientId id : ids) drain(id);
+}
+
+void Gateway::report_drops() {
+  std::lock_guard lock{mutex_};
+  const auto now = std::chrono::steady_clock::now();
+  for (auto& [id, client] : clients_) {
+    const std::uint64_t dropped = client.queue.dropped();
+    if (dropped == client.dropped_reported || now - client.last_drop_report < options_.drop_report_period) continue;
+    log_->warn("client {} ({}) is slow: {} frames dropped since the last report (down-sampled, newest kept per "
+               "channel)",
+               id, client.remote, dropped - client.dropped_reported);
+    client.dropped_reported = dropped;
+    client.last_drop_report = now;
+  }
 }
 
 void Gateway::on_open(ClientId id, const std::string& remote, const std::string& subprotocol) {
@@ -143,7 +149,7 @@ void Gateway::on_message(ClientId id, const std::string& data, bool binary) {
     Session& session = it->second.session;
     out = binary ? session.on_binary({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()})
                  : session.on_text(data);
-    for (const ChannelId channel : out.subscribed) replay_latched(id, it->second, channel);
+    for (const ChannelId channel : out.subscribed) replay_latched(it->second, channel);
   }
   if (out.publish) {
     if (const std::optional<std::string> refused = publish_(*out.publish)) {

@@ -66,7 +66,6 @@ class Gateway {
     Session session;
     SendQueue queue;
     StallWatch stall;
-    bool drain_posted{false};  // a drain() of this client is queued on the I/O thread
     std::uint64_t sent{0};
     std::uint64_t dropped_reported{0};
     std::chrono::steady_clock::time_point last_drop_report{};
@@ -77,11 +76,14 @@ class Gateway {
   void on_close(ClientId id);
   /// Moves what the client's socket has room for from its queue into the socket; drops a stalled client.
   void drain(ClientId id);
-  void drain_all_and_report();
+  void drain_all();
+  void report_drops();
   void reply(ClientId id, const std::vector<std::string>& texts);
   /// Queues the latched samples of `channel` for a client that just subscribed to it (under mutex_).
-  void replay_latched(ClientId id, Client& client, ChannelId channel);
-  void post_drain(ClientId id, Client& client);
+  void replay_latched(Client& client, ChannelId channel);
+  /// Asks the I/O thread to drain every queue, unless that is asked already (under mutex_): one wake-up of
+  /// the I/O thread per batch of samples, whatever the number of clients.
+  void post_drain();
 
   /// A sample of a latched source, kept for late subscribers.
   struct Latched {
@@ -100,6 +102,7 @@ class Gateway {
   std::mutex mutex_;  // guards clients_: the DDS thread queues, the I/O thread drains and runs sessions
   std::map<ClientId, Client> clients_;
   std::vector<std::deque<Latched>> latched_;  // by source; empty for volatile sources
+  bool drain_posted_{false};                   // a drain_all() is queued on the I/O thread
   SocketServer socket_;
 };
 

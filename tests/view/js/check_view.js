@@ -12,6 +12,10 @@
 //       over the server's limit, a binary frame of an unknown opcode, an advertise while control is off, a
 //       handshake without our subprotocol, a frame over the hard limit); each must get its error (a status of
 //       level 2, an HTTP refusal, or the connection closed), and the server must still serve a RigState after.
+//   node check_view.js control URL
+//       Against tt-view --allow-control: serverInfo offers clientPublish; a RigControl with a request msgjson
+//       refuses and a goal without goal_id get their errors; an e-stop is sent, acknowledged, and the json
+//       channel then shows the rig in estop.
 //
 // stdout: one JSON line of counts. Exit 0: all good; 1: a check failed (each on stderr); 2: usage or setup.
 "use strict";
@@ -282,11 +286,57 @@ async function abuse(url) {
   }
 }
 
+// ------------------------------------------------------------------------------------------------ control
+
+async function control(url) {
+  const problems = [];
+  const conn = await open(url, ["foxglove.websocket.v1"]);
+  const info = await next(conn, (m) => m.op === "serverInfo", "serverInfo");
+  if (!(info.capabilities || []).includes("clientPublish")) problems.push("serverInfo does not offer clientPublish");
+  const advertised = await next(conn, (m) => m.op === "advertise", "advertise");
+  const state = advertised.channels.find((c) => c.topic === "json/tt/rig/state");
+  conn.ws.send(JSON.stringify({ op: "advertise", channels: [
+    { id: 1, topic: "tt/rig/control", encoding: "json", schemaName: "tt::RigControl" },
+    { id: 2, topic: "tt/plan/goal", encoding: "json", schemaName: "tt::Goal" }] }));
+  const publish = (channel, message) => {
+    const body = Buffer.from(JSON.stringify(message));
+    const frame = Buffer.alloc(5 + body.length);
+    frame[0] = 0x01;
+    frame.writeUInt32LE(channel, 1);
+    body.copy(frame, 5);
+    conn.ws.send(frame);
+  };
+  const expectStatus = async (what, level, fragment) => {
+    const s = await next(conn, (m) => m.op === "status", `status for ${what}`);
+    if (s.level !== level || !s.message.includes(fragment)) {
+      problems.push(`${what}: status level ${s.level} "${s.message}", expected level ${level} with "${fragment}"`);
+    }
+  };
+  publish(1, { request: "fly" });
+  await expectStatus("a request msgjson refuses", 2, "tt/rig/control");
+  publish(2, { kind: "hold" });
+  await expectStatus("a goal without goal_id", 2, "goal_id");
+  publish(1, { request: "estop", reason: "tt-view test" });
+  await expectStatus("an e-stop", 0, "sent on tt/rig/control");
+  conn.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: state.id }] }));
+  const decoder = new TextDecoder();
+  const estopped = await next(conn, (m) => m.binary !== undefined &&
+                                   JSON.parse(decoder.decode(m.binary.subarray(13))).mode === "estop", "a RigState in estop");
+  conn.ws.close();
+  process.stdout.write(JSON.stringify({ client_publish: true, estop_seen_in: estopped.binary.length }) + "\n");
+  if (problems.length > 0) {
+    for (const p of problems) process.stderr.write(`check_view: ${p}\n`);
+    fail(1, `${problems.length} problem(s)`);
+  }
+}
+
 const [mode, url, ...rest] = process.argv.slice(2);
 if (mode === "compare" && url && rest.length === 2) {
   compare(url, rest[0], Number(rest[1])).catch((e) => fail(1, e.stack || String(e)));
 } else if (mode === "abuse" && url) {
   abuse(url).catch((e) => fail(1, e.stack || String(e)));
+} else if (mode === "control" && url) {
+  control(url).catch((e) => fail(1, e.stack || String(e)));
 } else {
-  fail(2, "usage: check_view.js compare URL TTCTL COUNT | abuse URL");
+  fail(2, "usage: check_view.js compare URL TTCTL COUNT | abuse URL | control URL");
 }
