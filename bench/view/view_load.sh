@@ -13,17 +13,18 @@ set -euo pipefail
 build="$(realpath "$1")" pairs="${2:-3}" clients="${3:-10}"
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 work="$(mktemp -d /tmp/view-load-XXXXXX)"
-failed=0
-trap '[ "$failed" = 0 ] && rm -rf "$work"' EXIT
+# run_bench runs in a subshell (process substitution): a failure leaves a mark in the work directory.
+trap '[ -e "$work/failed" ] || rm -rf "$work"' EXIT
 domain=226 port=18790 nice="${NICE:-0}"
 
 run_bench() {  # $1: label
   "$build/bin/bench_loop_latency" --domain "$domain" --no-pingpong --periods 5 >"$work/$1.log" 2>&1 || {
-    failed=1
+    touch "$work/failed"
     echo "failed failed"
     return
   }
   read -r p50 p99 < <(awk '/loop setpoint -> command -> state/ {print $(NF-3), $(NF-2)}' "$work/$1.log")
+  [ "${p50:-0}" != 0 ] || touch "$work/failed"  # no chain measured: tt-mission's goal failed
   echo "$p50 $p99"
 }
 
@@ -50,4 +51,5 @@ for i in $(seq 1 "$pairs"); do
     "$cpu" "$(awk '{printf "%.1f", $1 + $2}' "$work/clients-$i.time")" "$(grep -c 'dropped since' "$work/view-$i.log" || true)"
 done
 bash "$src/tests/dds/clean_shm.sh" "$domain" $((domain + 1)) >/dev/null
-[ "$failed" = 0 ] || echo "a loop run failed: its log is in $work"
+[ -e "$work/failed" ] && echo "a loop run failed: its logs are in $work"
+exit 0

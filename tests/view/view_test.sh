@@ -8,6 +8,10 @@
 #   abuse   tests/view/js/check_view.js abuse: bad client messages each get their error; the server goes on
 #   control tt-view --allow-control; check_view.js control: refused requests get errors, an e-stop sent by a
 #           Foxglove client reaches the rig, which `ttctl rig state` then reports in estop
+#   latency not a test but a measurement (bench/RESULTS.md, "Live view"): headless Chromium shows the page in
+#           real time for 10 s, with CLIENTS (env, default 0) more Foxglove clients subscribed to every
+#           channel, and the page's probe gives the RigState stamp-to-drawing latency, p50 and p99 (and a
+#           screenshot, view_page.png)
 #   page    headless Chromium loads the page (--dump-dom after a virtual-time budget); what it shows, read
 #           back from the page's probe, must match the rig: the centroid drawn and the mode shown are those of
 #           the RigState `ttctl echo` printed with the drawn seq; the plots have points up to that sample
@@ -77,6 +81,21 @@ check_page() {
   echo "page: drew RigState seq $seq as ttctl echo printed it; mode $(jq -r .mode <<<"$probe")"
 }
 
+# The page in real time, its probe read over the DevTools protocol (tests/view/js/page_probe.js).
+measure_latency() {
+  local clients="${CLIENTS:-0}" devtools=$((port + 1000))
+  [ "$clients" -gt 0 ] && node "$js/subscribe_all.js" "$url" "$clients" 14 >"$out/clients.json" &
+  rm -rf "$out/chromium-profile"
+  chromium --headless --no-sandbox --disable-gpu --user-data-dir="$out/chromium-profile" --window-size=1340,960 \
+    --remote-debugging-port="$devtools" "http://127.0.0.1:$port/" 2>"$out/chromium.log" &
+  local browser=$!
+  node "$js/page_probe.js" "$devtools" 10 "$out/view_page.png" >"$out/probe.json"
+  kill "$browser"
+  wait
+  jq -c --argjson clients "$clients" '{clients: $clients, latency_ms, frames, rig_states: .topics["tt/rig/state"]}' \
+    "$out/probe.json"
+}
+
 if [ "$task" = 1 ]; then
   wait_for_view
   start_goal
@@ -90,6 +109,7 @@ if [ "$task" = 1 ]; then
         { echo "view_test: ttctl rig state does not report the e-stop sent through tt-view" >&2; exit 1; }
       echo "control: the rig is in estop, as requested through tt-view" ;;
     page) check_page ;;
+    latency) measure_latency ;;
   esac
   exit
 fi
@@ -97,13 +117,14 @@ fi
 # --------------------------------------------------------------------------- set-up: what the case needs
 
 case "$case_name" in
-  client|abuse|control)
+  client|abuse|control|latency)
     command -v node >/dev/null || missing "node is not installed"
     [ -d "$js/node_modules/@foxglove/ws-protocol" ] || missing "tests/view/js/node_modules (npm ci in tests/view/js)"
     ;;
-  page) command -v chromium >/dev/null || missing "chromium is not installed" ;;
-  *) echo "view_test: unknown case '$case_name' (client, abuse, control, page)" >&2; exit 2 ;;
+  page) ;;
+  *) echo "view_test: unknown case '$case_name' (client, abuse, control, page, latency)" >&2; exit 2 ;;
 esac
+case "$case_name" in page|latency) command -v chromium >/dev/null || missing "chromium is not installed" ;; esac
 command -v jq >/dev/null || missing "jq is not installed"
 mkdir -p "$out"
 deployment="$out/deployment.json"

@@ -8,6 +8,9 @@ namespace {
 // Queues of clients that got no new sample are drained, and drops reported, at this period.
 constexpr auto kHousekeepingPeriod = std::chrono::milliseconds{100};
 
+std::span<const std::uint8_t> bytes_of(const std::string& text) {
+  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
+}
 }  // namespace
 
 Gateway::Gateway(std::vector<Source> sources, GatewayOptions options, WebFiles web, PublishHandler publish,
@@ -36,7 +39,7 @@ void Gateway::run() { socket_.run(); }
 
 void Gateway::publish(std::size_t source, std::uint64_t receive_time_ns, std::span<const std::uint8_t> cdr,
                       const std::function<std::string()>& to_json) {
-  std::optional<std::string> json;
+  std::optional<std::string> json;  // decoded at most once per sample, and only when someone wants it
   std::lock_guard lock{mutex_};
   if (sources_[source].latched) {
     json = to_json();
@@ -52,8 +55,7 @@ void Gateway::publish(std::size_t source, std::uint64_t receive_time_ns, std::sp
     }
     if (const auto sub = client.session.subscription_of(json_channel(source))) {
       if (!json) json = to_json();
-      const auto* text = reinterpret_cast<const std::uint8_t*>(json->data());
-      client.queue.push({json_channel(source), message_data_frame(*sub, receive_time_ns, {text, json->size()})});
+      client.queue.push({json_channel(source), message_data_frame(*sub, receive_time_ns, bytes_of(*json))});
       queued = true;
     }
     if (queued) post_drain();
@@ -70,9 +72,8 @@ void Gateway::replay_latched(Client& client, ChannelId channel) {
   const Channel& c = channels_[channel - 1];  // ids are 1, 2, ... in table order (make_channels)
   const SubscriptionId sub = *client.session.subscription_of(channel);
   for (const Latched& l : latched_[c.source]) {
-    const auto* json = reinterpret_cast<const std::uint8_t*>(l.json.data());
-    client.queue.push({channel, c.encoding == Encoding::cdr ? message_data_frame(sub, l.receive_time_ns, l.cdr)
-                                                            : message_data_frame(sub, l.receive_time_ns, {json, l.json.size()})});
+    const auto payload = c.encoding == Encoding::cdr ? std::span<const std::uint8_t>{l.cdr} : bytes_of(l.json);
+    client.queue.push({channel, message_data_frame(sub, l.receive_time_ns, payload)});
   }
   if (!latched_[c.source].empty()) post_drain();
 }
@@ -147,8 +148,7 @@ void Gateway::on_message(ClientId id, const std::string& data, bool binary) {
     const auto it = clients_.find(id);
     if (it == clients_.end()) return;
     Session& session = it->second.session;
-    out = binary ? session.on_binary({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()})
-                 : session.on_text(data);
+    out = binary ? session.on_binary(bytes_of(data)) : session.on_text(data);
     for (const ChannelId channel : out.subscribed) replay_latched(it->second, channel);
   }
   if (out.publish) {

@@ -29,7 +29,6 @@ const state = {
   health: new Map(),  // process_name -> latest Health
   setpoints: [],      // recent {t, r} (stamp s, position_base), oldest first
   trail: [],          // recent measured centroids {t, r}
-  forceScale: 100,    // N at the hot end of the actuator colour map; grows with what is seen
   frames: 0,
   drawn: null,        // the centroid and stamp drawn in the last frame (read back by the headless test)
   latencies: [],      // ms from a RigState's stamp to the frame that drew it (wall-time rigs only)
@@ -65,7 +64,6 @@ function onRigState(m) {
   for (let i = 0; i < 3; ++i) {
     pushPoint(plots.length, i, t, m.length_measured[i]);
     pushPoint(plots.force, i, t, m.force_measured[i]);
-    state.forceScale = Math.max(state.forceScale, 1.2 * Math.abs(m.force_measured[i]));
   }
   if (!m.pose_valid) return;
   const r = m.position_estimate_base;
@@ -227,7 +225,7 @@ function log(level, text) {
 
 // ------------------------------------------------------------------------------------- the mechanism
 
-const camera = { azimuth: -0.55, elevation: 0.42, distance: 2.1, target: [0, 0, 0.32] };
+const camera = { azimuth: -0.55, elevation: 0.45, distance: 1.6, target: [0, 0, 0.24] };
 
 function project(p, w, h) {
   const ca = Math.cos(camera.azimuth), sa = Math.sin(camera.azimuth);
@@ -263,13 +261,20 @@ function geometry() {
   return { base, platform, r };
 }
 
-// Blue (none) -> amber -> red (at `scale`).
-function heat(value, scale) {
-  const x = Math.max(0, Math.min(1, value / scale));
-  const stops = [[59, 130, 246], [245, 158, 11], [239, 68, 68]];
-  const k = x < 0.5 ? 0 : 1, f = x < 0.5 ? x * 2 : (x - 0.5) * 2;
-  const c = stops[k].map((s, i) => Math.round(s + (stops[k + 1][i] - s) * f));
-  return `rgb(${c[0]},${c[1]},${c[2]})`;
+// The forces of the plot window, so the colours tell the three actuators apart over a goal: blue at the least,
+// red at the most (at least a 10 N span).
+function forceRange() {
+  let lo = Infinity, hi = -Infinity;
+  for (const s of plots.force.series) for (const p of s) { lo = Math.min(lo, p.y); hi = Math.max(hi, p.y); }
+  if (!Number.isFinite(lo)) return [0, 100];
+  const mid = (lo + hi) / 2, half = Math.max(5, (hi - lo) / 2);
+  return [mid - half, mid + half];
+}
+
+// Blue (at lo) through green and yellow to red (at hi), by hue.
+function heat(value, [lo, hi]) {
+  const x = Math.max(0, Math.min(1, (value - lo) / (hi - lo)));
+  return `hsl(${Math.round(220 * (1 - x))}, 85%, 55%)`;
 }
 
 // Red at or below the least allowed tension, green from twice the unloaded k D on.
@@ -333,7 +338,7 @@ function drawScene() {
   polyline(ctx, state.setpoints, "#f59e0b", 2, w, h);
   polyline(ctx, state.trail, "#38bdf8", 2, w, h);
 
-  const rig = state.rig, truth = state.truth;
+  const rig = state.rig, truth = state.truth, forces = forceRange();
   for (let i = 0; i < 3; ++i) zigzag(ctx, P(base[i]), P(platform[i]), "#a3a3a3");
   fill(platform, "rgba(56,189,248,0.22)");
   for (let i = 0; i < 3; ++i) {
@@ -345,7 +350,7 @@ function drawScene() {
   for (let i = 0; i < 3; ++i) {
     const a = P(base[i]), b = P(platform[(i + 1) % 3]);
     const force = rig ? rig.force_measured[i] : 0;
-    line(ctx, a, b, rig ? heat(force, state.forceScale) : "#475569", 7);
+    line(ctx, a, b, rig ? heat(force, forces) : "#475569", 7);
     line(ctx, a, b, "rgba(255,255,255,0.25)", 1.5);
     if (rig) label(ctx, [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2], `f${i + 1} ${force.toFixed(1)} N`, COLORS[i]);
   }
@@ -361,7 +366,8 @@ function drawScene() {
   $("readout").textContent = rig
     ? `r = (${r.map((x) => (x * 1000).toFixed(1).padStart(7)).join(", ")}) mm\n` +
       `l = (${rig.length_measured.map((x) => x.toFixed(4)).join(", ")}) m\n` +
-      `f = (${rig.force_measured.map((x) => x.toFixed(1)).join(", ")}) N`
+      `f = (${rig.force_measured.map((x) => x.toFixed(1)).join(", ")}) N\n` +
+      `actuator colours: ${forces[0].toFixed(0)} N (blue) to ${forces[1].toFixed(0)} N (red)`
     : "waiting for tt/rig/state";
 }
 
@@ -396,7 +402,8 @@ function drawPlot(plot) {
   let lo = Infinity, hi = -Infinity;
   for (const p of all) { lo = Math.min(lo, p.y); hi = Math.max(hi, p.y); }
   const pad = Math.max((hi - lo) * 0.1, Math.abs(hi) * 1e-3, 1e-6);
-  lo -= pad; hi += pad;
+  lo = lo >= 0 ? Math.max(0, lo - pad) : lo - pad;  // a magnitude (the tracking error) stays above 0
+  hi += pad;
   const X = (t) => left + ((t - tStart) / PLOT_WINDOW_S) * (w - left - right);
   const Y = (y) => top + (1 - (y - lo) / (hi - lo)) * (h - top - bottom);
   ctx.strokeStyle = "#2a3340"; ctx.lineWidth = 1; ctx.fillStyle = "#7d8a99"; ctx.font = "10px ui-monospace, monospace";
@@ -407,7 +414,8 @@ function drawPlot(plot) {
   }
   for (let s = Math.ceil(tStart); s <= tEnd; ++s) {
     ctx.beginPath(); ctx.moveTo(X(s), top); ctx.lineTo(X(s), h - bottom); ctx.stroke();
-    ctx.fillText(`${(s - tEnd).toFixed(0)} s`, X(s) - 10, h - 5);
+    const ago = Math.round(tEnd - s);
+    ctx.fillText(ago === 0 ? "now" : `-${ago} s`, X(s) - 10, h - 5);
   }
   plot.series.forEach((series, i) => {
     if (series.length < 2) return;
