@@ -14,9 +14,21 @@
 #include <string>
 #include <vector>
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include "sample_values.hpp"
 #include "tt/msgjson/echo.hpp"
 #include "tt/msgjson/msgjson.hpp"
+#include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/GoalPubSubTypes.h"
+#include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/HealthPubSubTypes.h"
+#include "tt/msgs/IkStatusPubSubTypes.h"
+#include "tt/msgs/RigControlPubSubTypes.h"
+#include "tt/msgs/RigDescriptionPubSubTypes.h"
+#include "tt/msgs/RigStatePubSubTypes.h"
+#include "tt/msgs/SetpointPubSubTypes.h"
+#include "tt/msgs/TwinTruthPubSubTypes.h"
 #include "tt/msgs/topics.hpp"
 
 namespace {
@@ -155,6 +167,33 @@ template <class T> void expect_round_trip(std::uint64_t salt) {
 TEST(MsgJson, EveryFieldOfEveryTypeAppearsWithItsValue) { TT_EVERY_TYPE(expect_json_is_sample); }
 
 TEST(MsgJson, TextRoundTripReproducesEveryField) { TT_EVERY_TYPE(expect_round_trip); }
+
+// cdr_to_json: the bytes the generated type serializes decode to the JSON of the sample; cut short, they throw.
+template <class PubSubType> void expect_cdr_decodes(std::string_view topic, std::uint64_t salt) {
+  auto sample = tt::test::make_sample<typename PubSubType::type>(salt);
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload{type.getSerializedSizeProvider(&sample)()};
+  ASSERT_TRUE(type.serialize(&sample, &payload));
+  const tt::msgjson::CdrToJson decode = tt::msgjson::cdr_to_json(topic);
+  ASSERT_NE(decode, nullptr) << topic;
+  const std::vector<std::uint8_t> cdr(payload.data, payload.data + payload.length);
+  EXPECT_EQ(decode(cdr), tt::msgjson::to_json(sample)) << topic;
+  EXPECT_THROW((void)decode(std::span{cdr}.first(6)), std::invalid_argument) << topic;
+}
+
+TEST(MsgJson, CdrOfEveryTopicDecodesToTheJsonOfItsSample) {
+  expect_cdr_decodes<tt::RigDescriptionPubSubType>(tt::topics::kRigDescription, 1);
+  expect_cdr_decodes<tt::GoalPubSubType>(tt::topics::kGoal, 2);
+  expect_cdr_decodes<tt::GoalStatusPubSubType>(tt::topics::kGoalStatus, 3);
+  expect_cdr_decodes<tt::SetpointPubSubType>(tt::topics::kSetpoint, 4);
+  expect_cdr_decodes<tt::ActuatorCommandPubSubType>(tt::topics::kActuatorCommand, 5);
+  expect_cdr_decodes<tt::IkStatusPubSubType>(tt::topics::kIkStatus, 6);
+  expect_cdr_decodes<tt::RigStatePubSubType>(tt::topics::kRigState, 7);
+  expect_cdr_decodes<tt::RigControlPubSubType>(tt::topics::kRigControl, 8);
+  expect_cdr_decodes<tt::TwinTruthPubSubType>(tt::topics::kTwinTruth, 9);
+  expect_cdr_decodes<tt::HealthPubSubType>(tt::topics::kHealth, 10);
+  EXPECT_EQ(tt::msgjson::cdr_to_json("tt/no/such"), nullptr);
+}
 
 template <class Enum> void expect_enum_names_follow_idl() {
   const auto names = tt::msgjson::enum_names(Enum{});

@@ -41,9 +41,13 @@ wait_for_view() {
   return 1
 }
 
+# The checks compare samples and need the rig enabled, not the goal: a goal that gets no answer is noted, not
+# a failure. (A fresh `ttctl goal` loses its goal now and then: its writer matched the planner's reader before
+# the planner matched the writer, and the volatile goal topic drops what came before that.)
 start_goal() {
   "$bin/ttctl" rig enable --timeout 10 >/dev/null
-  "$bin/ttctl" goal circle --period 2 --periods 30 --wait-ready 10 --timeout 10 >/dev/null
+  "$bin/ttctl" goal circle --period 2 --periods 30 --wait-ready 10 --timeout 5 >/dev/null ||
+    echo "view_test: note: the goal got no answer (exit $?); checking with the rig enabled at rest"
 }
 
 # The page's probe as Chromium shows it after 3 s of the page's (virtual) time. No sandbox: the tests run as

@@ -89,8 +89,8 @@ template <class PubSubType> nlohmann::json decode(std::span<const std::uint8_t> 
   payload.length = static_cast<std::uint32_t>(cdr.size());
   PubSubType type;
   typename PubSubType::type sample;
-  // The generated deserialize throws Fast CDR's NotEnoughMemoryException on short data and returns false on
-  // some other failures; both are the same thing to a caller.
+  // The generated deserialize returns false on short data, and Fast CDR throws on some other malformed data
+  // (its exceptions derive from std::exception): to a caller both are bytes that do not decode.
   bool ok = false;
   try {
     ok = type.deserialize(&payload, &sample);
