@@ -107,6 +107,11 @@ TEST_F(SessionTest, SubscribeThenUnsubscribe) {
 
 TEST_F(SessionTest, BadJsonIsAnError) { expect_error(read_only_.on_text("{\"op\":"), "bad JSON"); }
 
+TEST_F(SessionTest, AnErrorQuotingHalfAUtf8SequenceIsStillValidJson) {
+  expect_error(read_only_.on_text("{\"op\": \xc3"), "bad JSON");  // only_status parses the reply
+  EXPECT_TRUE(json::parse(status_message(StatusLevel::error, "\xff\xfe")).is_object());
+}
+
 TEST_F(SessionTest, AMessageWithoutAStringOpIsAnError) {
   expect_error(read_only_.on_text("[1,2]"), "string \"op\"");
   expect_error(read_only_.on_text(R"({"op":5})"), "string \"op\"");

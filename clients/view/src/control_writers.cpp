@@ -25,10 +25,9 @@ template <class Message> std::optional<std::string> decode(const ClientPublish& 
 }
 }  // namespace
 
-ControlWriters::ControlWriters(tt::dds::Participant& participant, const std::string& prefix)
-    : rig_control_{participant, tt::topics::with_prefix(prefix, tt::topics::kRigControl),
-                   std::string{tt::topics::kRigControl}},
-      goals_{participant, tt::topics::with_prefix(prefix, tt::topics::kGoal), std::string{tt::topics::kGoal}} {}
+ControlWriters::ControlWriters(tt::dds::Participant& participant)
+    : rig_control_{participant, std::string{tt::topics::kRigControl}},
+      goals_{participant, std::string{tt::topics::kGoal}} {}
 
 std::set<std::string, std::less<>> ControlWriters::topics() const {
   return {rig_control_.topic_name(), goals_.topic_name()};

@@ -18,8 +18,9 @@ namespace tt::view {
 
 class ControlWriters {
  public:
-  /// Writers of `prefix`/tt/rig/control and `prefix`/tt/plan/goal (no prefix when empty). Throws DdsError.
-  ControlWriters(tt::dds::Participant& participant, const std::string& prefix);
+  /// Writers of tt/rig/control and tt/plan/goal: the rig's, never a shadow twin's (--topic-prefix only adds
+  /// what is read). Throws DdsError.
+  explicit ControlWriters(tt::dds::Participant& participant);
 
   /// The topics a client may publish on (SessionOptions::publishable_topics).
   [[nodiscard]] std::set<std::string, std::less<>> topics() const;

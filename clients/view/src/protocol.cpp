@@ -67,7 +67,10 @@ std::vector<Channel> make_channels(std::span<const Source> sources) {
 }
 
 std::string status_message(StatusLevel level, std::string_view message) {
-  return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump();
+  // The message may quote what a client sent (a parse error's "last read" can end inside a UTF-8 sequence):
+  // replace what is not UTF-8 rather than throw.
+  return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump(
+      -1, ' ', false, json::error_handler_t::replace);
 }
 
 std::string server_info_message(const ServerInfo& info) {

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const tt::view::ViewOptions options = tt::view::parse_view_options(ctx.args);
     tt::dds::Node node{{.name = "tt-view", .dds = ctx.dds}};
     std::optional<tt::view::ControlWriters> control;
-    if (options.allow_control) control.emplace(node.participant(), options.topic_prefix);
+    if (options.allow_control) control.emplace(node.participant());
 
     const std::vector<tt::view::TappedTopic> topics = tt::view::tapped_topics(options.topic_prefix);
     tt::view::Gateway gateway{

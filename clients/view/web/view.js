@@ -28,6 +28,7 @@ const state = {
   lastGoal: null,     // the GoalStatus most recently received
   health: new Map(),  // process_name -> latest Health
   setpoints: [],      // recent {t, r} (stamp s, position_base), oldest first
+  unscored: [],       // estimates {t, r} waiting for the setpoint after their stamp (tracking error)
   trail: [],          // recent measured centroids {t, r}
   frames: 0,
   drawn: null,        // the centroid and stamp drawn in the last frame (read back by the headless test)
@@ -68,11 +69,27 @@ function onRigState(m) {
   if (!m.pose_valid) return;
   const r = m.position_estimate_base;
   keepRecent(state.trail, { t, r });
-  const sp = setpointAt(t);
-  if (sp) pushPoint(plots.error, 0, t, Math.hypot(r[0] - sp.r[0], r[1] - sp.r[1], r[2] - sp.r[2]));
+  state.unscored.push({ t, r });
+  scoreTracking();
 }
 
-function onSetpoint(m) { keepRecent(state.setpoints, { t: seconds(m.header.stamp_ns), r: m.position_base }); }
+function onSetpoint(m) {
+  keepRecent(state.setpoints, { t: seconds(m.header.stamp_ns), r: m.position_base });
+  scoreTracking();
+}
+
+// The tracking error of each estimate once the setpoints on both sides of its stamp have arrived.
+function scoreTracking() {
+  const s = state.setpoints;
+  const newest = s.length > 0 ? s[s.length - 1].t : -Infinity;
+  while (state.unscored.length > 0 && state.unscored[0].t <= newest) {
+    const { t, r } = state.unscored.shift();
+    const sp = setpointAt(t);
+    if (sp) pushPoint(plots.error, 0, t, Math.hypot(r[0] - sp.r[0], r[1] - sp.r[1], r[2] - sp.r[2]));
+  }
+  // Without a goal streaming no setpoint comes after them: keep only the latest 2 s or so.
+  if (state.unscored.length > 2000) state.unscored.splice(0, state.unscored.length - 2000);
+}
 
 function onTruth(m) {
   state.truth = m;
@@ -87,8 +104,9 @@ function keepRecent(list, item) {
   while (list.length > 0 && list[0].t < item.t - TRAIL_S) list.shift();
 }
 
-// The setpoint for instant t (the latest at or before it, within 5 ms), or null: the error is only plotted
-// while a goal streams.
+// The setpoint position for instant t, interpolated between the two setpoints around it (the planner's grid
+// is not the rig's), or null when t is not within a stream of setpoints: the error is only plotted while a
+// goal streams.
 function setpointAt(t) {
   const s = state.setpoints;
   let lo = 0, hi = s.length - 1, found = -1;
@@ -96,7 +114,11 @@ function setpointAt(t) {
     const mid = (lo + hi) >> 1;
     if (s[mid].t <= t) { found = mid; lo = mid + 1; } else { hi = mid - 1; }
   }
-  return found >= 0 && t - s[found].t < 0.005 ? s[found] : null;
+  if (found < 0 || found + 1 >= s.length) return null;
+  const a = s[found], b = s[found + 1];
+  if (b.t - a.t > 0.05) return null;
+  const f = (t - a.t) / (b.t - a.t);
+  return { r: a.r.map((x, i) => x + f * (b.r[i] - x)) };
 }
 
 const handlers = {
@@ -335,7 +357,7 @@ function drawScene() {
   for (let i = 0; i < 3; ++i) line(ctx, P(base[i]), P(base[(i + 1) % 3]), "#64748b", 2);
   line(ctx, P(r), P([r[0], r[1], 0]), "#334155", 1, [3, 4]);  // the centroid's foot on the floor
 
-  polyline(ctx, state.setpoints, "#f59e0b", 2, w, h);
+  polyline(ctx, state.setpoints, "rgba(245,158,11,0.8)", 6, w, h);  // wide, so the trail on top leaves it visible
   polyline(ctx, state.trail, "#38bdf8", 2, w, h);
 
   const rig = state.rig, truth = state.truth, forces = forceRange();
