@@ -4,10 +4,11 @@ target_link_libraries(tt_view_protocol_test PRIVATE tt::view nlohmann_json::nloh
 tt_warnings(tt_view_protocol_test)
 gtest_discover_tests(tt_view_protocol_test TEST_PREFIX "View." PROPERTIES LABELS unit)
 
-# tt-view beside the live loop (label dds; domains 220..223, TCP ports 18765..18768 on 127.0.0.1): a Foxglove
-# client (tests/view/js, npm packages installed by deploy/setup.sh) against `ttctl echo`, bad client messages,
-# an e-stop through --allow-control, and the page in headless Chromium. Each entry is one tt-launch run of tests/view/view_test.sh; measured
-# here: 4-9 s each.
+# tt-view beside the live loop (label dds; domains 220..223, TCP ports 18765..18768 on 127.0.0.1, and 19767 for
+# the page test's Chromium DevTools): a Foxglove client (tests/view/js, npm packages installed by
+# deploy/setup.sh) against `ttctl echo`, bad client messages, an e-stop through --allow-control, and the page in
+# headless Chromium. Each entry is one tt-launch run of tests/view/view_test.sh; measured here (load 4-9): 4-6 s
+# each, the page 11-15 s.
 set(_tt_view_cases "client:220:18765" "abuse:221:18766" "page:222:18767" "control:223:18768")
 set(_tt_view_domains "")
 foreach(_case IN LISTS _tt_view_cases)

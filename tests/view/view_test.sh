@@ -55,13 +55,13 @@ start_goal() {
 # Chromium shows the page for `seconds` of real time; then its probe is read over the DevTools protocol
 # (tests/view/js/page_probe.js), with a screenshot. (--dump-dom with a virtual-time budget would give the page a
 # virtual clock that runs ahead of the samples on a loaded machine.) No sandbox: the tests run as root. A
-# profile of its own: a Chromium running with the default one would be handed the URL instead. Niced:
-# Chromium's start-up takes both cores of a small machine for seconds, which would starve the loop into its
-# watchdog faults instead of testing the page.
+# profile of its own: a Chromium running with the default one would be handed the URL instead. Niced in the
+# test (NICENESS 19): Chromium's start-up takes both cores of a small machine for seconds, which would starve the
+# loop into its watchdog faults instead of testing the page; not for the latency (0: a person's browser).
 page_probe() {
-  local seconds="$1" devtools=$((port + 1000))
+  local seconds="$1" niceness="$2" devtools=$((port + 1000))
   rm -rf "$out/chromium-profile"
-  nice -n 19 chromium --headless --no-sandbox --disable-gpu --user-data-dir="$out/chromium-profile" \
+  nice -n "$niceness" chromium --headless --no-sandbox --disable-gpu --user-data-dir="$out/chromium-profile" \
     --window-size=1340,960 --remote-debugging-port="$devtools" "http://127.0.0.1:$port/" 2>"$out/chromium.log" &
   local browser=$!
   nice -n 19 node "$js/page_probe.js" "$devtools" "$seconds" "$out/view_page.png" || true
@@ -72,7 +72,7 @@ page_probe() {
 check_page() {
   "$bin/ttctl" echo tt/rig/state --duration 120 --timeout 10 >"$out/echo.jsonl" &
   local echo_pid=$! probe seq sample
-  probe="$(page_probe 3)"
+  probe="$(page_probe 3 19)"
   kill -INT "$echo_pid"
   wait "$echo_pid" || true
   echo "probe: $probe"
@@ -96,7 +96,7 @@ check_page() {
 measure_latency() {
   local clients="${CLIENTS:-0}"
   [ "$clients" -gt 0 ] && node "$js/subscribe_all.js" "$url" "$clients" 14 >"$out/clients.json" &
-  page_probe 10 >"$out/probe.json"
+  page_probe 10 0 >"$out/probe.json"
   wait
   jq -c --argjson clients "$clients" '{clients: $clients, latency_ms, frames, rig_states: .topics["tt/rig/state"]}' \
     "$out/probe.json"

@@ -8,8 +8,12 @@ const SUBPROTOCOL = "foxglove.websocket.v1";
 const TOPICS = ["tt/rig/description", "tt/rig/state", "tt/plan/setpoint", "tt/plan/goal_status", "tt/twin/truth",
                 "tt/health"];
 const PLOT_WINDOW_S = 10;     // plots show this much history
-const PLOT_STEP_S = 0.01;     // and keep at most one point per series per 10 ms
+const PLOT_STEP_S = 0.01;     // and keep at most one point per series per 10 ms (of the sample's stamp)
 const TRAIL_S = 3;            // centroid trail and goal path shown for this long
+// The fast topics (1 kHz) are decoded at most once per 10 ms of their receive time: the page draws at the
+// display's rate, and parsing every sample would keep a slow browser behind the rig. Every other topic is
+// decoded whole (statuses, the description, health).
+const DECIMATED = { "tt/rig/state": 10_000_000n, "tt/twin/truth": 10_000_000n, "tt/plan/setpoint": 10_000_000n };
 const COLORS = ["#60a5fa", "#f472b6", "#facc15"];  // actuator / cable / series 0, 1, 2
 
 const $ = (id) => document.getElementById(id);
@@ -174,15 +178,19 @@ function subscribe(channels) {
 }
 
 const decoder = new TextDecoder();
+const lastDecoded = {};  // topic -> receive time (ns) of the last message decoded
 function onBinary(buffer) {
   const view = new DataView(buffer);
   if (view.getUint8(0) !== 0x01) return;  // only message data is subscribed to
   const topic = connection.subscriptions.get(view.getUint32(1, true));
   if (!topic) return;
-  const message = JSON.parse(decoder.decode(new Uint8Array(buffer, 13)));
   state.messages += 1;
   state.perTopic[topic] = (state.perTopic[topic] || 0) + 1;
-  handlers[topic](message);
+  const received = view.getBigUint64(5, true);
+  if (DECIMATED[topic] && lastDecoded[topic] !== undefined && received - lastDecoded[topic] < DECIMATED[topic]
+      && received >= lastDecoded[topic]) return;
+  lastDecoded[topic] = received;
+  handlers[topic](JSON.parse(decoder.decode(new Uint8Array(buffer, 13))));
 }
 
 // --allow-control: RigControl and Goal as JSON on client channels (clientPublish), as ttctl sends them.
