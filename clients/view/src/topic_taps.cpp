@@ -52,9 +52,11 @@ void TopicTaps::drain(std::size_t source) {
                                                    : static_cast<std::uint64_t>(tt::dds::wall_now_ns());
     gateway_.publish(source, received, sample.cdr, [&] {
       try {
-        return tap.to_json(sample.cdr).dump();
+        // A string member that is not UTF-8 (another writer's bytes) is replaced, not a reason to throw.
+        return tap.to_json(sample.cdr).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
       } catch (const std::invalid_argument& e) {
-        // A sample of another build's type: the cdr channel still carries it; the json one says why not.
+        // Bytes that do not decode as the type (another build's IDL, say): the cdr channel still carries
+        // them; the json one says why not.
         if (!tap.decode_failure_logged) log_.warn("{}: {} (logged once)", tap.reader->topic_name(), e.what());
         tap.decode_failure_logged = true;
         return nlohmann::json{{"error", e.what()}}.dump();
