@@ -94,8 +94,12 @@ void Gateway::drain(ClientId id) {
     }
     client.sent += batch.size();
     if (client.stall.update(std::chrono::steady_clock::now(), !client.queue.empty())) {
-      log_->warn("client {} ({}) dropped: it kept a backlog for {} s even down-sampled ({} frames dropped)", id,
-                 client.remote, std::chrono::duration<double>(options_.stall_limit).count(), client.queue.dropped());
+      log_->warn("client {} ({}) dropped: it kept a backlog for {} s even down-sampled ({} frames sent, {} dropped)",
+                 id, client.remote, std::chrono::duration<double>(options_.stall_limit).count(), client.sent,
+                 client.queue.dropped());
+      // Forgotten at once: its close frame waits behind what it does not read, and the socket closes when the
+      // closing handshake times out; meanwhile nothing more is queued or logged for it.
+      clients_.erase(it);
       socket_.close(id, "tt-view: too slow a reader");
       return;
     }
