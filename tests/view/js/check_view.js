@@ -4,9 +4,9 @@
 //
 //   node check_view.js compare URL TTCTL COUNT
 //       Subscribes to every cdr channel and to json/tt/rig/state, decodes every message with the schema the
-//       server advertised, and runs `TTCTL echo tt/rig/state --count COUNT` beside it (DDS settings from the
-//       environment): every RigState both saw (matched by header.seq) must be equal, value for value, and
-//       equal to the json channel's. Fails when no sample could be compared.
+//       server advertised, and, once RigStates arrive, runs `TTCTL echo tt/rig/state --count COUNT` beside it
+//       (DDS settings from the environment): every RigState both saw (matched by header.seq) must be equal,
+//       value for value, and equal to the json channel's. Fails when no sample could be compared.
 //   node check_view.js abuse URL
 //       Sends malformed and refused messages (unknown op, bad JSON, unknown channel and subscription, a frame
 //       over the server's limit, a binary frame of an unknown opcode, an advertise while control is off, a
@@ -120,7 +120,10 @@ async function compare(url, ttctl, count) {
   const decodedCount = {};
   const cdrStates = new Map();   // seq -> canonical RigState from the cdr channel
   const jsonStates = new Map();  // seq -> RigState from the json channel
-  const echo = runEcho(ttctl, count);
+  // The echo starts once tt-view delivers RigStates, so that both see the same stretch of the stream.
+  let echo = null;
+  let echoStarted;
+  const echoRunning = new Promise((resolve) => { echoStarted = resolve; });
   const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
   const subscriptions = new Map();  // subscription id -> channel id
   client.on("error", (e) => fail(1, `connection: ${e.message || e}`));
@@ -163,12 +166,13 @@ async function compare(url, ttctl, count) {
     if (r.topic === "tt/rig/state") {
       const c = canonical(r.definitions, r.schemaName, value);
       cdrStates.set(String(c.header.seq), c);
+      if (!echo) echoStarted(echo = runEcho(ttctl, count));
     }
   });
 
-  const timer = setTimeout(() => fail(1, `timed out: echo printed ${echo.lines.size}, the cdr channel gave ` +
-                                         `${cdrStates.size} RigStates`), TIMEOUT_MS);
-  const echoStatus = await echo.done;
+  const timer = setTimeout(() => fail(1, `timed out: echo printed ${echo ? echo.lines.size : "nothing (not started)"}, ` +
+                                         `the cdr channel gave ${cdrStates.size} RigStates`), TIMEOUT_MS);
+  const echoStatus = await (await echoRunning).done;
   if (echoStatus !== 0) fail(1, `ttctl echo exited with status ${echoStatus}`);
   // The echo is complete; give the view the samples it has on their way.
   await new Promise((resolve) => setTimeout(resolve, 300));
