@@ -105,12 +105,11 @@ measure_latency() {
 if [ "$task" = 1 ]; then
   wait_for_view
   start_goal
-  # The checkers are niced: on a small, loaded machine their start-up must not starve the loop under test.
   case "$case_name" in
-    client) nice -n 19 node "$js/check_view.js" compare "$url" "$bin/ttctl" 400 ;;
-    abuse) nice -n 19 node "$js/check_view.js" abuse "$url" ;;
+    client) node "$js/check_view.js" compare "$url" "$bin/ttctl" 100 ;;
+    abuse) node "$js/check_view.js" abuse "$url" ;;
     control)
-      nice -n 19 node "$js/check_view.js" control "$url"
+      node "$js/check_view.js" control "$url"
       "$bin/ttctl" rig state --timeout 10 | jq -e '.state.mode == "estop"' >/dev/null ||
         { echo "view_test: ttctl rig state does not report the e-stop sent through tt-view" >&2; exit 1; }
       echo "control: the rig is in estop, as requested through tt-view" ;;

@@ -120,6 +120,7 @@ async function compare(url, ttctl, count) {
   const decodedCount = {};
   const cdrStates = new Map();   // seq -> canonical RigState from the cdr channel
   const jsonStates = new Map();  // seq -> RigState from the json channel
+  let newestState = 0n;          // the highest RigState seq from the cdr channel
   // The echo starts once tt-view delivers RigStates, so that both see the same stretch of the stream.
   let echo = null;
   let echoStarted;
@@ -166,6 +167,7 @@ async function compare(url, ttctl, count) {
     if (r.topic === "tt/rig/state") {
       const c = canonical(r.definitions, r.schemaName, value);
       cdrStates.set(String(c.header.seq), c);
+      if (value.header.seq > newestState) newestState = value.header.seq;
       if (!echo) echoStarted(echo = runEcho(ttctl, count));
     }
   });
@@ -174,8 +176,10 @@ async function compare(url, ttctl, count) {
                                          `the cdr channel gave ${cdrStates.size} RigStates`), TIMEOUT_MS);
   const echoStatus = await (await echoRunning).done;
   if (echoStatus !== 0) fail(1, `ttctl echo exited with status ${echoStatus}`);
-  // The echo is complete; give the view the samples it has on their way.
-  await new Promise((resolve) => setTimeout(resolve, 300));
+  // The echo is complete; wait for the view to deliver up to its last sample (a client on a loaded machine
+  // reads behind the stream), within the overall timeout.
+  const lastEchoed = [...echo.lines.keys()].reduce((a, k) => (BigInt(k) > a ? BigInt(k) : a), 0n);
+  while (newestState < lastEchoed) await new Promise((resolve) => setTimeout(resolve, 50));
   clearTimeout(timer);
   client.close();
 
