@@ -188,7 +188,20 @@ seen=0
 for _ in $(seq 30); do
   if ctl ttctl rig state --timeout 2 >"$work/state-after.json" 2>/dev/null; then seen=1; break; fi
 done
-[ "$seen" -eq 1 ] || fail "the rig is not seen again after the link came back"
+if [ "$seen" -ne 1 ]; then
+  # Fast DDS 2.9's discovery server can lose a participant that rejoins after an outage: its database logs
+  # "Matching unexisting participant" from then on and never matches the rig again (eProsima/Fast-DDS#3544; the
+  # server's races are fixed upstream after 2.9, eProsima/Fast-DDS#5780). That, proven in the server's log, is
+  # the one cause outside the project this test runs again on, once, within its own time limit.
+  if [ -z "${TT_MULTIHOST_RETRIED:-}" ] && grep -q "Matching unexisting participant" "$work/ds.log"; then
+    log "RETRY: the discovery server's database lost the rejoined rig ($(grep -c "Matching unexisting participant" \
+"$work/ds.log") 'Matching unexisting participant' errors in $work/ds.log, eProsima/Fast-DDS#3544); once more"
+    cleanup
+    trap - EXIT
+    TT_MULTIHOST_RETRIED=1 exec "$0" "$bin" "$src"
+  fi
+  fail "the rig is not seen again after the link came back"
+fi
 log "rig seen again at $(elapsed) s: $(jq -c '.state | {mode}' "$work/state-after.json")"
 jq -e '.state.mode == "fault"' "$work/state-after.json" >/dev/null || fail "the rig did not fault on the cut (state: $(cat "$work/state-after.json"))"
 ctl ttctl rig enable --timeout 3 >/dev/null 2>&1 && fail "ENABLE from FAULT was accepted without a reset"

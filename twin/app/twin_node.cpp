@@ -10,6 +10,7 @@
 #include "tt/convert/rig_mode.hpp"
 #include "tt/convert/vector.hpp"
 #include "tt/core/mechanism_file.hpp"
+#include "tt/core/time.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/RigControlPubSubTypes.h"
@@ -217,8 +218,9 @@ class TwinNode {
 
   void on_wall_tick() {
     const std::int64_t tick_ns = dds::steady_now_ns();
-    handle(rig_.tick(tick_ns));
-    const double behind = static_cast<double>(dds::steady_now_ns() - tick_ns) * 1e-9;
+    const twin_rig::Outcome out = rig_.tick(tick_ns);
+    const double behind = seconds(dds::steady_now_ns() - tick_ns);  // the integration's, before the writes'
+    handle(out);
     if (behind > 1.0 / options_.rate) {
       if (++overruns_ % 100 == 1)
         node_.log().warn("integration slower than real time ({} overruns, {} ticks skipped)", overruns_, node_.loop().overruns());
