@@ -180,6 +180,10 @@ class TwinNode {
     if (!out.settle) return;
     const twin_rig::Settling s = rig_.settle_held_plant();
     if (sim_time()) node_.clock().set_sim_ns(rig_.now_ns());
+    if (s.fault) {
+      node_.log().error("fault while the held plant settled: {}; holding", *s.fault);
+      node_.report_error(*s.fault);
+    }
     node_.log().info("held plant settled over {:.2f} s of rig time ({:.2g} m/s, {:.2g} rad/s left); estimator {} over {:.3f} s more",
                      s.duration, s.speed, s.angular_speed, s.estimator_converged ? "converged" : "NOT converged",
                      s.estimator_time);

@@ -291,7 +291,7 @@ Settling TwinRig::settle_held_plant() {
   Settling result;
   if (!sim_time() || settling_) return result;
   settling_ = true;
-  Outcome ignored;  // faults during the settling stay raised in the lifecycle; the rig is already not ENABLED
+  Outcome during;  // the rig is no longer ENABLED: a fault here can only be the settling's own
   // A quarter of the planner's rest (tt/core/rest.hpp), which a goal then meets through the estimator's noise.
   // The sway decays with a time constant of about 12 s: from full speed on eq. 31 this takes about a minute.
   constexpr double kSettleMax = 120.0;  // [s] of rig time
@@ -306,18 +306,19 @@ Settling TwinRig::settle_held_plant() {
     if (why_moving(now.v_world, now.omega_body, kRest)) quiet_since = std::numeric_limits<double>::infinity();
     else if (quiet_since > t) quiet_since = t;
     if (t - quiet_since >= kQuietTime) break;
-    advance_to(std::min(t + kStep, t0 + kSettleMax), ignored);
+    advance_to(std::min(t + kStep, t0 + kSettleMax), during);
     if (!(simulator_.state().t > t)) break;  // the integration failed (a fault says so): no settling
     t = simulator_.state().t;
   }
   const double t_rest = simulator_.state().t;
-  result.estimator_converged = run_estimator_on_plant(ignored);
+  result.estimator_converged = run_estimator_on_plant(during);
   settling_ = false;
   const dynamics::Sample s = simulator_.sample();
   result.duration = t_rest - t0;
   result.speed = s.v_world.norm();
   result.angular_speed = s.omega_body.norm();
   result.estimator_time = s.t - t_rest;
+  result.fault = during.fault;
   return result;
 }
 

@@ -106,6 +106,9 @@ struct Settling {
   double angular_speed{0.0};   ///< [rad/s]
   bool estimator_converged{false};
   double estimator_time{0.0};  ///< rig time the estimator ran on after the rest [s]
+  /// The reason, when the settling moved the rig into FAULT (a slack cable, a failed integration): a disabled
+  /// rig's plant can still fault while it swings out.
+  std::optional<std::string> fault;
 };
 
 class TwinRig {
