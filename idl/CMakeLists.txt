@@ -13,7 +13,8 @@ set(TT_IDL_FILES
   RigState.idl
   RigControl.idl
   TwinTruth.idl
-  Health.idl)
+  Health.idl
+  Alarm.idl)
 # The IDL text is also what tt-record stores as the MCAP schema (DESIGN.md §6).
 set(TT_IDL_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE INTERNAL "Folder of the tt IDL files")
 

@@ -434,6 +434,27 @@
       </qos>
     </data_reader>
 
+    <!-- tt/monitor/alarm: raised / cleared events; the last 32 kept for late joiners (a view opened after a fault
+         still shows it standing). -->
+    <data_writer profile_name="tt/monitor/alarm">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="tt/monitor/alarm">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
     <!-- tt/health: automatic liveliness; a reader learns within 2 s that a process died (its participant stops
          asserting). Writer lease 1 s <= reader 2 s, as matching requires. -->
     <data_writer profile_name="tt/health">

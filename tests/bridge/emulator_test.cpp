@@ -154,6 +154,54 @@ TEST(RigEmulator, StuckValveTripsTheFollowingErrorOnItsAxis) {
   EXPECT_EQ(c.fault(0), mm::FaultCode::none);
 }
 
+// The shadow-mode faults against the hydraulic model's own answers: the weakened spring's share of the static
+// force, the leak's pressure equalisation, the drifting reading the loop follows.
+// Against the plant's own energy: a spring's stored energy is k_i s_i^2 / 2, so the weakened plant's energy
+// is the intact one's less 20 % of that spring's share, at the same state.
+TEST(RigEmulator, AWeakenedSpringKeeps80PercentOfItsStiffnessAndAPayloadAddsUp) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  (void)run(c, t, 0.01, tt::Vec3::Constant(0.8), 0);
+  const tt::dynamics::Sample intact = c.simulator().sample();
+  c.weaken_spring(1, 0.2);
+  EXPECT_EQ(c.simulator().model().spring_stiffness_scale, tt::Vec3(1, 0.8, 1));
+  const tt::dynamics::Sample weakened = c.simulator().sample();
+  const double k = c.simulator().model().mechanism.k;
+  const double spring_energy = 0.5 * k * intact.spring_length[1] * intact.spring_length[1];
+  EXPECT_NEAR(intact.energy - weakened.energy, 0.2 * spring_energy, 1e-9 * spring_energy);
+  c.weaken_spring(1, 0.5);
+  EXPECT_DOUBLE_EQ(c.simulator().model().spring_stiffness_scale[1], 0.4) << "losses compound";
+  c.add_payload(0.5);
+  c.add_payload(0.25);
+  EXPECT_DOUBLE_EQ(c.simulator().model().payload_mass, 0.75);
+}
+
+TEST(RigEmulator, ALeakGrowsAndTheLoopHoldsTheLengthByOpeningTheValve) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.05, start, mm::kControlEnable);
+  const double spool_before = std::abs(c.simulator().state().spool[0]);
+  c.start_leak(0, 2e-12, t);
+  run(c, t, 1.0, start, mm::kControlEnable);
+  EXPECT_NEAR(c.simulator().model().leakage_coefficient[0], 2e-12, 2e-14);
+  EXPECT_EQ(c.simulator().model().leakage_coefficient[1], 0.0);
+  EXPECT_LT(std::abs(c.simulator().sample().length[0] - start[0]), 2e-3) << "the loop holds it";
+  EXPECT_GT(std::abs(c.simulator().state().spool[0]), spool_before + 1e-4) << "by opening the valve to make up the leak";
+}
+
+TEST(RigEmulator, ADriftingTransducerReadsOnTargetWhileTheCylinderMovesTheOtherWay) {
+  Controller c(hydraulic_options());
+  double t = 0;
+  const tt::Vec3 start = lengths(run(c, t, 0.01, tt::Vec3::Constant(0.8), 0));
+  run(c, t, 0.05, start, mm::kControlEnable);
+  c.start_drift(2, 0.01, t);
+  const mm::ControllerStatus s = run(c, t, 1.0, start, mm::kControlEnable);
+  EXPECT_NEAR(s.axis[2].length, start[2], 1e-3) << "the reading stays on target";
+  EXPECT_NEAR(c.simulator().sample().length[2], start[2] - 0.01, 1.5e-3) << "the true length moved by the drift";
+  EXPECT_NEAR(c.simulator().sample().length[0], start[0], 1e-4);
+}
+
 TEST(RigEmulatorFaults, SpecsParseAndBadOnesAreRefusedWithTheirText) {
   using tt::rig_emulator::Fault;
   const Fault f = tt::rig_emulator::parse_fault("latency:30@1.5+2");
@@ -162,7 +210,15 @@ TEST(RigEmulatorFaults, SpecsParseAndBadOnesAreRefusedWithTheirText) {
   EXPECT_TRUE(f.active(2.0));
   EXPECT_FALSE(f.active(3.6));
   EXPECT_EQ(tt::rig_emulator::parse_fault("break:2@0").index, 2);
-  for (const char* bad : {"break:3@1", "freeze@1", "drop@x", "drop@1+2", "melt@1", "refuse", "stick:1@-1"}) {
+  const Fault w = tt::rig_emulator::parse_fault("weaken:1:0.2@3");
+  EXPECT_EQ(w.kind, Fault::Kind::weaken);
+  EXPECT_EQ(w.index, 1);
+  EXPECT_DOUBLE_EQ(w.size, 0.2);
+  EXPECT_DOUBLE_EQ(tt::rig_emulator::parse_fault("payload:0.5@1").size, 0.5);
+  EXPECT_DOUBLE_EQ(tt::rig_emulator::parse_fault("drift:0:-0.002@1").size, -0.002);
+  EXPECT_EQ(tt::rig_emulator::parse_fault("leak:2:1e-12@1").kind, Fault::Kind::leak);
+  for (const char* bad : {"break:3@1", "freeze@1", "drop@x", "drop@1+2", "melt@1", "refuse", "stick:1@-1", "weaken:1@1",
+                          "weaken:0:1.5@1", "leak:3:1e-12@1", "drift:0:x@1", "payload:-1@1", "weaken:0:0.2@1+2"}) {
     try {
       (void)tt::rig_emulator::parse_fault(bad);
       ADD_FAILURE() << bad;

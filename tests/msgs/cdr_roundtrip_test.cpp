@@ -14,6 +14,7 @@
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/AlarmPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/IkStatusPubSubTypes.h"
 #include "tt/msgs/RigControlPubSubTypes.h"
@@ -44,7 +45,7 @@ template <class PubSubType> class CdrRoundTrip : public ::testing::Test {
 using AllTypes = ::testing::Types<tt::RigDescriptionPubSubType, tt::GoalPubSubType, tt::GoalStatusPubSubType,
                                   tt::SetpointPubSubType, tt::ActuatorCommandPubSubType, tt::IkStatusPubSubType,
                                   tt::RigStatePubSubType, tt::RigControlPubSubType, tt::TwinTruthPubSubType,
-                                  tt::HealthPubSubType>;
+                                  tt::HealthPubSubType, tt::AlarmPubSubType>;
 
 class TypeName {
  public:

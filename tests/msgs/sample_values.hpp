@@ -15,6 +15,7 @@
 #include "tt/msgs/ActuatorCommand.h"
 #include "tt/msgs/Goal.h"
 #include "tt/msgs/GoalStatus.h"
+#include "tt/msgs/Alarm.h"
 #include "tt/msgs/Health.h"
 #include "tt/msgs/IkStatus.h"
 #include "tt/msgs/MessageHeader.h"
@@ -37,6 +38,8 @@ constexpr std::uint32_t enum_size(tt::RigMode) { return 4; }
 constexpr std::uint32_t enum_size(tt::PoseEstimate) { return 3; }
 constexpr std::uint32_t enum_size(tt::RigRequest) { return 4; }
 constexpr std::uint32_t enum_size(tt::ProcessMode) { return 5; }
+constexpr std::uint32_t enum_size(tt::AlarmKind) { return tt::ALARM_KIND_PREDICTION_LOST + 1U; }
+constexpr std::uint32_t enum_size(tt::AlarmState) { return 2; }
 
 // Accessor of one member: works on const (read) and non-const (write) samples alike.
 #define TT_FIELD(member) f(#member, [](auto& m) -> decltype(auto) { return m.member(); })
@@ -103,6 +106,10 @@ template <class F> void for_each_field(const tt::TwinTruth*, F&& f) {
 template <class F> void for_each_field(const tt::Health*, F&& f) {
   TT_FIELD(header); TT_FIELD(process_name); TT_FIELD(alive); TT_FIELD(mode); TT_FIELD(last_error);
   TT_FIELD(last_error_stamp_ns);
+}
+template <class F> void for_each_field(const tt::Alarm*, F&& f) {
+  TT_FIELD(header); TT_FIELD(kind); TT_FIELD(member); TT_FIELD(state); TT_FIELD(residual); TT_FIELD(threshold);
+  TT_FIELD(since_ns); TT_FIELD(text);
 }
 #undef TT_FIELD
 

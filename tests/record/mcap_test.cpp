@@ -17,6 +17,7 @@
 #include "tt/mcap/mcap.hpp"
 #include "tt/msgs/RigStatePubSubTypes.h"
 #include "tt/record/schemas.hpp"
+#include "tt/msgs/topics.hpp"
 #include "tt/record/topics.hpp"
 
 namespace {
@@ -246,7 +247,7 @@ TEST(Schemas, EveryTopicTypeHasOneSelfContainedText) {
 
 TEST(Topics, SelectionKeepsTheRecorderOrderAndRejectsUnknownNames) {
   auto all = tt::record::select_topics({});
-  ASSERT_EQ(all.size(), 10U);
+  ASSERT_EQ(all.size(), std::size(tt::topics::kAll));
   EXPECT_EQ(all.front()->topic, "tt/rig/description");
   auto two = tt::record::select_topics({"tt/rig/state", "tt/rig/description"});
   ASSERT_EQ(two.size(), 2U);

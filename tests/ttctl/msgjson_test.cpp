@@ -20,6 +20,7 @@
 #include "tt/msgjson/echo.hpp"
 #include "tt/msgjson/msgjson.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/AlarmPubSubTypes.h"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
@@ -91,6 +92,8 @@ std::string idl_type_name(tt::RigMode) { return "RigMode"; }
 std::string idl_type_name(tt::PoseEstimate) { return "PoseEstimate"; }
 std::string idl_type_name(tt::RigRequest) { return "RigRequest"; }
 std::string idl_type_name(tt::ProcessMode) { return "ProcessMode"; }
+std::string idl_type_name(tt::AlarmKind) { return "AlarmKind"; }
+std::string idl_type_name(tt::AlarmState) { return "AlarmState"; }
 
 template <class Enum> std::string expected_name(Enum value) {
   const auto& names = idl_enums().at(idl_type_name(value));
@@ -192,6 +195,7 @@ TEST(MsgJson, CdrOfEveryTopicDecodesToTheJsonOfItsSample) {
   expect_cdr_decodes<tt::RigControlPubSubType>(tt::topics::kRigControl, 8);
   expect_cdr_decodes<tt::TwinTruthPubSubType>(tt::topics::kTwinTruth, 9);
   expect_cdr_decodes<tt::HealthPubSubType>(tt::topics::kHealth, 10);
+  expect_cdr_decodes<tt::AlarmPubSubType>(tt::topics::kAlarm, 11);
   EXPECT_EQ(tt::msgjson::cdr_to_json("tt/no/such"), nullptr);
 }
 
@@ -207,7 +211,7 @@ template <class Enum> void expect_enum_names_follow_idl() {
 }
 
 TEST(MsgJson, EnumNamesAreTheIdlEnumeratorsInLowerCaseWithoutPrefix) {
-  ASSERT_EQ(idl_enums().size(), 10U) << "an IDL enum was added: give it names in msgjson and a line here";
+  ASSERT_EQ(idl_enums().size(), 12U) << "an IDL enum was added: give it names in msgjson and a line here";
   expect_enum_names_follow_idl<tt::Backend>();
   expect_enum_names_follow_idl<tt::ActuatorModel>();
   expect_enum_names_follow_idl<tt::GoalKind>();
@@ -218,6 +222,8 @@ TEST(MsgJson, EnumNamesAreTheIdlEnumeratorsInLowerCaseWithoutPrefix) {
   expect_enum_names_follow_idl<tt::PoseEstimate>();
   expect_enum_names_follow_idl<tt::RigRequest>();
   expect_enum_names_follow_idl<tt::ProcessMode>();
+  expect_enum_names_follow_idl<tt::AlarmKind>();
+  expect_enum_names_follow_idl<tt::AlarmState>();
   // The names scripts are written against (issue 4, DESIGN.md): spelled out once.
   EXPECT_EQ(tt::msgjson::to_name(tt::RIG_MODE_ENABLED), "enabled");
   EXPECT_EQ(tt::msgjson::to_name(tt::RIG_MODE_ESTOP), "estop");

@@ -1,4 +1,5 @@
 #include "twin_node.hpp"
+#include "shadow_node.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -45,7 +46,11 @@ The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig
   --sensor-noise-length M  standard deviation of the measured lengths (default 0)
   --sensor-noise-force N   standard deviation of the measured forces (default 0)
   --seed N                 seed of the sensor noise (default 1)
-  --topic-prefix P         publish and subscribe under P/ (shadow mode)
+  --topic-prefix P         publish and subscribe under P/ (a second twin beside the first)
+  --shadow                 shadow mode (needs --topic-prefix): read the rig's tt/ik/command and tt/rig/state,
+                           predict each measurement with this model and publish the prediction as P/tt/rig/state
+                           (stamped as the measurement), the plant as P/tt/twin/truth (twin/app/README.md)
+  --resync-period S        shadow: reset to the rig's measured state every S seconds (default 1; 0: never)
   --enabled                start ENABLED instead of DISABLED
   --time-base wall|sim     default $TT_TIME_BASE, else wall
 )";
@@ -61,6 +66,8 @@ struct TwinOptions {
   double noise_force{0.0};
   std::uint64_t seed{1};
   std::string prefix;
+  bool shadow{false};
+  double resync_period{1.0};
   bool enabled{false};
   dds::TimeBase time_base{dds::TimeBase::wall};
 };
@@ -101,10 +108,14 @@ TwinOptions parse_options(cli::Args& args) {
   if (seed < 0 || seed != std::floor(seed) || seed > 9e15) throw std::invalid_argument("--seed: expected a non-negative integer");
   o.seed = static_cast<std::uint64_t>(seed);
   o.prefix = args.string("--topic-prefix", "");
+  o.shadow = args.flag("--shadow");
+  o.resync_period = args.number("--resync-period", o.resync_period);
   o.enabled = args.flag("--enabled");
   o.time_base = dds::time_base_from(args.value("--time-base"));
   args.finish();
   if (o.noise_length < 0 || o.noise_force < 0) throw std::invalid_argument("sensor noise must be >= 0");
+  if (o.shadow && o.prefix.empty()) throw std::invalid_argument("--shadow needs --topic-prefix P");
+  if (!(o.resync_period >= 0)) throw std::invalid_argument("--resync-period: expected S >= 0 (0: never)");
   dynamics::validate(o.model);
   return o;
 }
@@ -284,7 +295,14 @@ int run_twin_node(int argc, char** argv) {
       return 0;
     }
     TwinOptions options = parse_options(args);
-    dds::Node node{{.name = "tt-twin", .dds = ctx.dds, .time_base = options.time_base}};
+    dds::Node node{{.name = options.shadow ? "tt-twin-shadow" : "tt-twin", .dds = ctx.dds, .time_base = options.time_base}};
+    if (options.shadow) {
+      run_shadow_node(node, {.model = options.model,
+                             .prefix = options.prefix,
+                             .resync_period = options.resync_period,
+                             .command_timeout = options.command_timeout});
+      return 0;
+    }
     TwinNode twin(node, std::move(options));
     node.run();
     return 0;

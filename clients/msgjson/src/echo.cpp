@@ -15,6 +15,7 @@
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
+#include "tt/msgs/AlarmPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
 #include "tt/msgs/IkStatusPubSubTypes.h"
 #include "tt/msgs/RigControlPubSubTypes.h"
@@ -121,6 +122,7 @@ constexpr Entry kEntries[] = {
     make_entry<tt::RigControlPubSubType>(tt::topics::kRigControl),
     make_entry<tt::TwinTruthPubSubType>(tt::topics::kTwinTruth),
     make_entry<tt::HealthPubSubType>(tt::topics::kHealth),
+    make_entry<tt::AlarmPubSubType>(tt::topics::kAlarm),
 };
 static_assert(std::size(kEntries) == std::size(tt::topics::kAll), "one echo entry per topic of tt::topics::kAll");
 

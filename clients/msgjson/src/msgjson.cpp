@@ -84,6 +84,10 @@ template <class F> void fields(const tt::Health*, F&& f) {
   TT_FIELD(header); TT_FIELD(process_name); TT_FIELD(alive); TT_FIELD(mode); TT_FIELD(last_error);
   TT_FIELD(last_error_stamp_ns);
 }
+template <class F> void fields(const tt::Alarm*, F&& f) {
+  TT_FIELD(header); TT_FIELD(kind); TT_FIELD(member); TT_FIELD(state); TT_FIELD(residual); TT_FIELD(threshold);
+  TT_FIELD(since_ns); TT_FIELD(text);
+}
 #undef TT_FIELD
 
 template <class T, class = void> struct is_struct : std::false_type {};
@@ -217,6 +221,8 @@ constexpr std::string_view kRigMode[] = {"disabled", "enabled", "fault", "estop"
 constexpr std::string_view kPoseEstimateKind[] = {"none", "quasi_static", "dynamic"};
 constexpr std::string_view kRigRequest[] = {"enable", "disable", "estop", "reset"};
 constexpr std::string_view kProcessMode[] = {"starting", "running", "degraded", "stopping", "failed"};
+constexpr std::string_view kAlarmKind[] = {"length_divergence", "force_divergence", "pose_divergence", "prediction_lost"};
+constexpr std::string_view kAlarmState[] = {"raised", "cleared"};
 
 // The tables must cover the generated enums exactly: the last enumerator indexes the last name.
 static_assert(std::size(kBackend) == tt::BACKEND_HARDWARE + 1U);
@@ -229,6 +235,8 @@ static_assert(std::size(kRigMode) == tt::RIG_MODE_ESTOP + 1U);
 static_assert(std::size(kPoseEstimateKind) == tt::POSE_ESTIMATE_DYNAMIC + 1U);
 static_assert(std::size(kRigRequest) == tt::RIG_REQUEST_RESET + 1U);
 static_assert(std::size(kProcessMode) == tt::PROCESS_MODE_FAILED + 1U);
+static_assert(std::size(kAlarmKind) == tt::ALARM_KIND_PREDICTION_LOST + 1U);
+static_assert(std::size(kAlarmState) == tt::ALARM_STATE_CLEARED + 1U);
 
 }  // namespace
 
@@ -242,6 +250,8 @@ std::span<const std::string_view> enum_names(tt::RigMode) noexcept { return kRig
 std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept { return kPoseEstimateKind; }
 std::span<const std::string_view> enum_names(tt::RigRequest) noexcept { return kRigRequest; }
 std::span<const std::string_view> enum_names(tt::ProcessMode) noexcept { return kProcessMode; }
+std::span<const std::string_view> enum_names(tt::AlarmKind) noexcept { return kAlarmKind; }
+std::span<const std::string_view> enum_names(tt::AlarmState) noexcept { return kAlarmState; }
 
 template <class Enum> Enum from_name(std::string_view name) {
   const auto names = enum_names(Enum{});
@@ -283,6 +293,7 @@ TT_MSGJSON_CONVERSIONS(RigState)
 TT_MSGJSON_CONVERSIONS(RigControl)
 TT_MSGJSON_CONVERSIONS(TwinTruth)
 TT_MSGJSON_CONVERSIONS(Health)
+TT_MSGJSON_CONVERSIONS(Alarm)
 #undef TT_MSGJSON_CONVERSIONS
 
 }  // namespace tt::msgjson

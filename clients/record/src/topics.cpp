@@ -8,6 +8,7 @@
 
 #include "tt/dds/participant.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/AlarmPubSubTypes.h"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
@@ -27,7 +28,7 @@ namespace {
 template <class PubSubType> std::unique_ptr<fdds::TopicDataType> make() { return std::make_unique<PubSubType>(); }
 
 // Same order as tt::topics::kAll (checked below).
-const std::array<TopicType, 10> kTopicTypes{{
+const std::array<TopicType, 11> kTopicTypes{{
     {topics::kRigDescription, "tt::RigDescription", "RigDescription.idl", &make<tt::RigDescriptionPubSubType>},
     {topics::kGoal, "tt::Goal", "Goal.idl", &make<tt::GoalPubSubType>},
     {topics::kGoalStatus, "tt::GoalStatus", "GoalStatus.idl", &make<tt::GoalStatusPubSubType>},
@@ -38,6 +39,7 @@ const std::array<TopicType, 10> kTopicTypes{{
     {topics::kRigControl, "tt::RigControl", "RigControl.idl", &make<tt::RigControlPubSubType>},
     {topics::kTwinTruth, "tt::TwinTruth", "TwinTruth.idl", &make<tt::TwinTruthPubSubType>},
     {topics::kHealth, "tt::Health", "Health.idl", &make<tt::HealthPubSubType>},
+    {topics::kAlarm, "tt::Alarm", "Alarm.idl", &make<tt::AlarmPubSubType>},
 }};
 static_assert(std::size(topics::kAll) == kTopicTypes.size(), "a topic of tt::topics::kAll has no entry here");
 

@@ -60,12 +60,46 @@ void Controller::stick_valve(int axis) {
   a.stuck_length = sim_.sample().length[axis];
 }
 
-void Controller::break_spring(int spring) {
-  dynamics::Model broken = sim_.model();
-  broken.spring_stiffness_scale[spring] = 0.0;
+void Controller::replace_model(const dynamics::Model& model) {
   const dynamics::State state = sim_.state();
   const dynamics::CommandSample command = sim_.command();
-  sim_ = dynamics::Simulator(broken, state, dynamics::CommandSchedule::ramp(state.t, command.length, command.rate));
+  sim_ = dynamics::Simulator(model, state, dynamics::CommandSchedule::ramp(state.t, command.length, command.rate));
+}
+
+void Controller::break_spring(int spring) { weaken_spring(spring, 1.0); }
+
+void Controller::weaken_spring(int spring, double loss) {
+  dynamics::Model m = sim_.model();
+  m.spring_stiffness_scale[spring] = (1.0 - std::clamp(loss, 0.0, 1.0)) * m.spring_stiffness_scale[spring];
+  replace_model(m);
+}
+
+void Controller::add_payload(double mass) {
+  dynamics::Model m = sim_.model();
+  m.payload_mass += mass;
+  replace_model(m);
+}
+
+void Controller::start_leak(int axis, double growth, double t) {
+  leak_growth_[axis] = growth;
+  leak_since_[axis] = t;
+}
+
+void Controller::start_drift(int axis, double rate, double t) {
+  drift_rate_[axis] = rate;
+  drift_since_[axis] = t;
+}
+
+double Controller::drift(int axis, double t) const { return drift_rate_[axis] * std::max(0.0, t - drift_since_[axis]); }
+
+// A growing leak is a model whose coefficient changes with time: brought up to date every 10 ms (a fault's
+// growth is slow against that).
+void Controller::grow_leaks(double t) {
+  if (leak_growth_.isZero() || (leak_updated_t_ >= 0.0 && t - leak_updated_t_ < 0.01)) return;
+  leak_updated_t_ = t;
+  dynamics::Model m = sim_.model();
+  for (int i = 0; i < 3; ++i) m.leakage_coefficient[i] = leak_growth_[i] * std::max(0.0, t - leak_since_[i]);
+  replace_model(m);
 }
 
 mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding, double holding_written_t) {
@@ -143,11 +177,14 @@ mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding
       length[i] = a.stuck_length;
       rate[i] = 0.0;
     }
+    length[i] -= drift(i, now);
+    rate[i] -= drift_rate_[i] != 0.0 && now >= drift_since_[i] ? drift_rate_[i] : 0.0;
     const ActuatorLimits& lim = options_.model.mechanism.actuator;
     if (before.length[i] < lim.length_min - options_.stroke_margin ||
         before.length[i] > lim.length_max + options_.stroke_margin)
       latch(i, mm::FaultCode::stroke_limit, "length outside the stroke");
   }
+  grow_leaks(now);
   sim_.set_command(length, rate);
   if (t > now) {
     const dynamics::AdvanceResult r = sim_.advance_to(t);
@@ -164,8 +201,9 @@ mm::InputImage Controller::step(double t, std::span<const std::uint16_t> holding
   for (int i = 0; i < 3; ++i) {
     const Axis& a = axis_[static_cast<std::size_t>(i)];
     mm::AxisStatus& st = status.axis[static_cast<std::size_t>(i)];
-    st.length = s.length[i] + (options_.length_noise_counts > 0 ? dither(rng_) * mm::kLengthPerCount : 0.0);
-    st.velocity = s.length_rate[i];
+    st.length = s.length[i] + drift(i, s.t) +
+                (options_.length_noise_counts > 0 ? dither(rng_) * mm::kLengthPerCount : 0.0);
+    st.velocity = s.length_rate[i] + (s.t >= drift_since_[i] ? drift_rate_[i] : 0.0);
     st.pressure_a = s.pressure_a[i];
     st.pressure_b = s.pressure_b[i];
     st.valve_command = std::clamp(sim_.state().spool[i], -1.0, 1.0);

@@ -64,12 +64,35 @@ Fault parse_fault(const std::string& spec) {
   } else if (head == "corrupt") {
     f.kind = Fault::Kind::corrupt;
     f.index = index("axis");
+  } else if (head == "weaken" || head == "leak" || head == "drift") {
+    const auto colon = arg.find(':');
+    if (colon == std::string::npos)
+      throw std::invalid_argument("fault '" + spec + "': expected " + head + ":INDEX:SIZE@T");
+    const std::string size = arg.substr(colon + 1);
+    arg = arg.substr(0, colon);
+    f.index = index(head == "weaken" ? "spring" : "axis");
+    if (head == "weaken") {
+      f.kind = Fault::Kind::weaken;
+      f.size = number(size, spec, "stiffness loss");
+      if (f.size > 1.0) throw std::invalid_argument("fault '" + spec + "': the stiffness loss is a fraction 0..1");
+    } else if (head == "leak") {
+      f.kind = Fault::Kind::leak;
+      f.size = number(size, spec, "leakage growth");
+    } else {
+      f.kind = Fault::Kind::drift;
+      const bool negative = !size.empty() && size[0] == '-';
+      f.size = number(negative ? size.substr(1) : size, spec, "drift rate") * (negative ? -1.0 : 1.0);
+    }
+  } else if (head == "payload") {
+    f.kind = Fault::Kind::payload;
+    f.size = number(arg, spec, "payload");
   } else if (head == "hang") {
     no_arg();
     f.kind = Fault::Kind::hang;
   } else {
     throw std::invalid_argument("fault '" + spec +
-                                "': unknown kind (refuse, drop, latency:MS, freeze:AXIS, stick:AXIS, break:SPRING, hang, corrupt:AXIS)");
+                                "': unknown kind (refuse, drop, latency:MS, freeze:AXIS, stick:AXIS, break:SPRING, hang, corrupt:AXIS, "
+                                "weaken:SPRING:LOSS, payload:KG, leak:AXIS:RATE, drift:AXIS:RATE)");
   }
   if (f.kind != Fault::Kind::refuse && f.kind != Fault::Kind::latency && std::isfinite(f.duration_s))
     throw std::invalid_argument("fault '" + spec + "': only refuse and latency take a +DURATION");

@@ -40,7 +40,9 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
   --following-error M controller following-error bound [m] (default 0.02, for 0.05 s)
   --fault SPEC        inject a fault (repeatable); SPEC is one of
                         refuse@T[+D]  drop@T  latency:MS@T[+D]  freeze:AXIS@T  stick:AXIS@T
-                        break:SPRING@T  hang@T  corrupt:AXIS@T   (T, D: seconds since start; AXIS, SPRING: 0..2)
+                        break:SPRING@T  hang@T  corrupt:AXIS@T  weaken:SPRING:LOSS@T  payload:KG@T
+                        leak:AXIS:RATE@T  drift:AXIS:RATE@T   (T, D: seconds since start; AXIS, SPRING: 0..2;
+                        LOSS a fraction; leak RATE in m^3/(s Pa) per s; drift RATE in m/s, may be < 0)
   --faults FILE       faults from a file, one SPEC per line, '#' comments
   --realtime PRIO     run the controller cycle and the Modbus server under SCHED_FIFO at PRIO (1..99), as a
                       real servo controller's firmware runs on its own CPU; needs root or CAP_SYS_NICE (refused:

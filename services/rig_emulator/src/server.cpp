@@ -86,10 +86,17 @@ void serve(Controller& controller, const ServerOptions& options, const std::atom
           case Fault::Kind::break_spring: controller.break_spring(fault.index); break;
           case Fault::Kind::hang: hung = true; break;
           case Fault::Kind::corrupt: controller.corrupt_sensor(fault.index); break;
+          case Fault::Kind::weaken: controller.weaken_spring(fault.index, fault.size); break;
+          case Fault::Kind::payload: controller.add_payload(fault.size); break;
+          case Fault::Kind::leak: controller.start_leak(fault.index, fault.size, t); break;
+          case Fault::Kind::drift: controller.start_drift(fault.index, fault.size, t); break;
           default: continue;  // connection faults belong to the server loop
         }
         applied[f] = true;
-        spdlog::warn("fault injected at t = {:.3f} s: {}", t, fault.text);
+        // The wall instant too: a monitor's detection time is measured against it (tests/monitor).
+        const auto wall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch()).count();
+        spdlog::warn("fault injected at t = {:.3f} s (wall clock {} ns): {}", t, wall_ns, fault.text);
       }
       if (hung) continue;
       std::array<std::uint16_t, mm::kHoldingCount> holding{};

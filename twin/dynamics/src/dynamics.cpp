@@ -87,6 +87,11 @@ void hydraulic_actuators(const Model& model, const State& state, const CommandSa
     }
     e.pressure_a_rate[i] = h.bulk_modulus / v_a * (e.flow_a[i] - a_a * l_dot);
     e.pressure_b_rate[i] = h.bulk_modulus / v_b * (a_b * l_dot - e.flow_b[i]);
+    if (model.leakage_coefficient[i] != 0.0) {  // (skipped when sound: a sound cylinder's figures stay bit for bit)
+      const double leak = model.leakage_coefficient[i] * (p_a - p_b);
+      e.pressure_a_rate[i] -= h.bulk_modulus / v_a * leak;
+      e.pressure_b_rate[i] += h.bulk_modulus / v_b * leak;
+    }
     // The servo controller's position loop with rate feed-forward, saturated at full opening.
     const double spool_command =
         std::clamp(h.position_gain * (command.length[i] - l) + h.feedforward_gain * command.rate[i], -1.0, 1.0);

@@ -12,6 +12,8 @@ void validate(const Model& model) {
   require(non_negative(model.payload_mass), "payload_mass must be finite and >= 0");
   for (int i = 0; i < 3; ++i)
     require(non_negative(model.spring_stiffness_scale[i]), "spring_stiffness_scale must be finite and >= 0");
+  for (int i = 0; i < 3; ++i)
+    require(non_negative(model.leakage_coefficient[i]), "leakage_coefficient must be finite and >= 0");
   require(positive(model.gravity_acceleration), "gravity_acceleration must be finite and > 0");
   tt::validate(model.actuator);
   if (model.actuator.kind == ActuatorKind::hydraulic)

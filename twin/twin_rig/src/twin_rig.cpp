@@ -8,6 +8,7 @@
 
 #include "tt/core/rest.hpp"
 #include "tt/core/time.hpp"
+#include "tt/twin_rig/shadow_twin.hpp"
 
 namespace tt::twin_rig {
 namespace {
@@ -363,20 +364,16 @@ bool TwinRig::run_estimator_on_plant(Outcome& out) {
 // a pressure-based load cell sees (without the friction it cannot see), with noise.
 estimation::Measurement TwinRig::sense(const dynamics::Sample& s) {
   // (A normal distribution needs a positive standard deviation: made only when there is noise.)
-  Vec3 length = s.length, force = s.force;
+  estimation::Measurement m = sensed(config_.model, s);
   if (config_.noise_length > 0) {
     std::normal_distribution<double> noise_l(0.0, config_.noise_length);
-    for (int i = 0; i < 3; ++i) length[i] += noise_l(noise_);
-  }
-  if (config_.model.actuator.kind == ActuatorKind::hydraulic) {
-    const HydraulicParams& h = config_.model.actuator.hydraulic;
-    force = s.pressure_a * h.area_a() - s.pressure_b * h.area_b();
+    for (int i = 0; i < 3; ++i) m.length[i] += noise_l(noise_);
   }
   if (config_.noise_force > 0) {
     std::normal_distribution<double> noise_f(0.0, config_.noise_force);
-    for (int i = 0; i < 3; ++i) force[i] += noise_f(noise_);
+    for (int i = 0; i < 3; ++i) m.force[i] += noise_f(noise_);
   }
-  return {s.t, length, s.length_rate, force};
+  return m;
 }
 
 Report TwinRig::measure() {

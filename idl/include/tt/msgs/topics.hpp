@@ -18,10 +18,12 @@ inline constexpr std::string_view kRigState = "tt/rig/state";              ///< 
 inline constexpr std::string_view kRigControl = "tt/rig/control";          ///< tt::RigControl
 inline constexpr std::string_view kTwinTruth = "tt/twin/truth";            ///< tt::TwinTruth
 inline constexpr std::string_view kHealth = "tt/health";                   ///< tt::Health
+inline constexpr std::string_view kAlarm = "tt/monitor/alarm";            ///< tt::Alarm
 
 /// Every topic above, in the order a recorder should list them (description first, DESIGN.md §6).
 inline constexpr std::string_view kAll[] = {kRigDescription, kGoal,      kGoalStatus, kSetpoint,  kActuatorCommand,
-                                            kIkStatus,       kRigState,  kRigControl, kTwinTruth, kHealth};
+                                            kIkStatus,       kRigState,  kRigControl, kTwinTruth, kHealth,
+                                            kAlarm};
 
 /// A topic under a prefix, for a second twin in shadow mode (DESIGN.md §9): with_prefix("shadow", kRigState)
 /// is "shadow/tt/rig/state". An empty prefix leaves the name as it is. The QoS profile stays the unprefixed name.

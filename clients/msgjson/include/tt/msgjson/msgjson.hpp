@@ -20,6 +20,7 @@
 #include "tt/msgs/ActuatorCommand.h"
 #include "tt/msgs/Goal.h"
 #include "tt/msgs/GoalStatus.h"
+#include "tt/msgs/Alarm.h"
 #include "tt/msgs/Health.h"
 #include "tt/msgs/IkStatus.h"
 #include "tt/msgs/MessageHeader.h"
@@ -44,6 +45,8 @@ namespace tt::msgjson {
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::PoseEstimate) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::RigRequest) noexcept;
 [[nodiscard]] std::span<const std::string_view> enum_names(tt::ProcessMode) noexcept;
+[[nodiscard]] std::span<const std::string_view> enum_names(tt::AlarmKind) noexcept;
+[[nodiscard]] std::span<const std::string_view> enum_names(tt::AlarmState) noexcept;
 
 /// The JSON name of `value`; empty for a value outside the enum.
 template <class Enum> [[nodiscard]] std::string_view to_name(Enum value) noexcept {
@@ -72,6 +75,7 @@ template <class Enum> [[nodiscard]] Enum from_name(std::string_view name);
 [[nodiscard]] nlohmann::json to_json(const tt::RigControl& value);
 [[nodiscard]] nlohmann::json to_json(const tt::TwinTruth& value);
 [[nodiscard]] nlohmann::json to_json(const tt::Health& value);
+[[nodiscard]] nlohmann::json to_json(const tt::Alarm& value);
 
 // ------------------------------------------------------------------------------------- JSON -> message
 
@@ -91,5 +95,6 @@ void from_json(const nlohmann::json& json, tt::RigState& out);
 void from_json(const nlohmann::json& json, tt::RigControl& out);
 void from_json(const nlohmann::json& json, tt::TwinTruth& out);
 void from_json(const nlohmann::json& json, tt::Health& out);
+void from_json(const nlohmann::json& json, tt::Alarm& out);
 
 }  // namespace tt::msgjson

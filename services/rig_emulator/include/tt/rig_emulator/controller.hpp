@@ -55,6 +55,14 @@ class Controller {
   void corrupt_sensor(int axis) { corrupt_.at(static_cast<std::size_t>(axis)) = true; }
   void stick_valve(int axis);
   void break_spring(int spring);
+  /// Spring `spring` keeps the fraction 1 - loss of its stiffness.
+  void weaken_spring(int spring, double loss);
+  /// A point mass fixed at the centroid, added to what the platform carries [kg].
+  void add_payload(double mass);
+  /// The axis's cylinder leaks from now (model time t), its coefficient growing at `growth` [m^3/(s Pa) per s].
+  void start_leak(int axis, double growth, double t);
+  /// The axis's transducer drifts at `rate` from model time t on [m/s].
+  void start_drift(int axis, double rate, double t);
 
   [[nodiscard]] const dynamics::Simulator& simulator() const { return sim_; }
   [[nodiscard]] const modbus_map::AxisRange& range() const { return range_; }
@@ -78,6 +86,10 @@ class Controller {
   };
   void latch(int axis, modbus_map::FaultCode code, const char* why);
   void hold_here(int axis);
+  /// The plant goes on from its present state under another model (a fault changed the physics).
+  void replace_model(const dynamics::Model& model);
+  void grow_leaks(double t);
+  [[nodiscard]] double drift(int axis, double t) const;
 
   ControllerOptions options_;
   modbus_map::AxisRange range_{};
@@ -85,6 +97,11 @@ class Controller {
   std::array<Axis, 3> axis_{};
   std::array<bool, 3> frozen_{};
   std::array<bool, 3> corrupt_{};
+  Vec3 leak_growth_{Vec3::Zero()};     ///< [m^3/(s Pa) per s]
+  Vec3 leak_since_{Vec3::Zero()};      ///< [s]
+  double leak_updated_t_{-1.0};        ///< when the model's leakage was last brought up to date [s]
+  Vec3 drift_rate_{Vec3::Zero()};      ///< [m/s]
+  Vec3 drift_since_{Vec3::Zero()};     ///< [s]
   modbus_map::InputImage last_image_{};
   std::uint16_t heartbeat_{0};
   std::uint16_t host_heartbeat_previous_{0};

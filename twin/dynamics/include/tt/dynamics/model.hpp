@@ -43,6 +43,9 @@ struct Model {
   bool gravity{false};                     ///< gravity along -z of the base frame
   /// Per spring i, multiplies mechanism.k: 1 intact, 0 broken (fault injection in tt-rig-emulator).
   Vec3 spring_stiffness_scale{Vec3::Ones()};
+  /// Hydraulic, per cylinder i: internal leakage across the piston, Q = c (p_A - p_B) from A to B; 0 for a
+  /// sound cylinder (fault injection in tt-rig-emulator) [m^3 / (s Pa)].
+  Vec3 leakage_coefficient{Vec3::Zero()};
   double gravity_acceleration{9.81};       ///< [m/s^2]
   ActuatorParams actuator{};               ///< which actuator model and its parameters (tt/core/actuator.hpp)
   std::vector<TimedWrench> pushes{};       ///< external wrenches over time windows

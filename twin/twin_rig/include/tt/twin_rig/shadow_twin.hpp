@@ -1,0 +1,112 @@
+#pragma once
+// The twin beside a running rig (shadow mode, DESIGN.md §9): fed the rig's own commands and its measurements,
+// it predicts what the rig's sensors should report at each measurement's instant, from the nominal model. A
+// monitor compares the two (services/monitor); this core knows neither DDS nor clocks.
+//
+// Time is the measurements'. Each measurement's stamp is the shadow's next instant: it integrates up to it,
+// applying the commands stamped before it from their stamps on (first-order hold, as the rig's command
+// follower interprets the stream), and predicts there. So a prediction pairs with one measurement by its stamp,
+// on the wall clock of a bridge as in the sim time of a twin, and a slow shadow falls behind rather than
+// mispredicting.
+//
+// Synchronisation without following a fault. The shadow starts from the rig's first estimated state, and every
+// `resync_period` it is reset to the rig's measured state (the dynamic pose estimate, the measured chamber
+// pressures), after it has predicted that instant. A prediction is therefore always the nominal model run open
+// loop over at most one period from a measured state: on a healthy rig its error stays at what sensor noise,
+// the estimate's error and the command stream's timing give over a period (it cannot drift), and on a broken
+// one it is the broken physics over that period again after every reset, so a fault shows in every window
+// instead of being absorbed.
+//
+// Mode. The shadow mirrors the rig's reported mode instead of reading tt/rig/control: commands stamped while
+// the rig reports ENABLED are applied, others dropped (the rig refused them), and when the rig leaves ENABLED
+// the shadow holds where its actuators stand, as the rig does.
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+
+#include "tt/dynamics/simulator.hpp"
+#include "tt/estimation/pose_estimator.hpp"
+#include "tt/twin_rig/twin_rig.hpp"
+
+namespace tt::twin_rig {
+
+struct ShadowConfig {
+  dynamics::Model model{};
+  /// Period of the reset to the rig's measured state; 0: never (the shadow runs open loop from its start) [s].
+  double resync_period{1.0};
+};
+
+/// Throws std::invalid_argument naming the bad field.
+void validate(const ShadowConfig& config);
+
+/// One RigState as the shadow reads it.
+struct RigMeasurement {
+  std::int64_t stamp_ns{0};          ///< the instant of the measurement, in the run's clock [ns]
+  estimation::Measurement measured;  ///< lengths, rates, forces (measured.t is not read)
+  Vec3 pressure_a{Vec3::Zero()};     ///< hydraulic only [Pa]
+  Vec3 pressure_b{Vec3::Zero()};     ///< hydraulic only [Pa]
+  estimation::Estimate estimate;     ///< the rig's pose estimate
+  bool enabled{false};               ///< the rig reports ENABLED
+};
+
+/// What the shadow expects the rig to have reported at a measurement's instant.
+struct Prediction {
+  std::int64_t stamp_ns{0};            ///< the measurement's stamp
+  estimation::Measurement predicted;   ///< the rig's sensors without noise (hydraulic: the chamber force)
+  dynamics::Sample plant;              ///< the shadow's plant there: pose, velocity, tensions, pressures
+  std::uint64_t last_command_seq{0};   ///< the latest command applied
+  bool resynced{false};                ///< after predicting, the shadow was reset to this measurement
+};
+
+/// What the rig's sensors report of a plant sample, without noise: lengths, rates, and the actuator forces
+/// (hydraulic: the chamber force p_A A_A - p_B A_B, cylinder friction included, as a pressure-based load cell
+/// reports it).
+[[nodiscard]] estimation::Measurement sensed(const dynamics::Model& model, const dynamics::Sample& sample);
+
+class ShadowTwin {
+ public:
+  /// Throws std::invalid_argument for an invalid configuration.
+  explicit ShadowTwin(ShadowConfig config);
+
+  /// A command the rig received (kept until a measurement after its stamp applies it). A non-finite command is
+  /// dropped and counted.
+  void on_command(const Command& command);
+  /// The prediction for this measurement. nullopt for the first measurement with a pose (the shadow starts
+  /// from it), before it (no pose to start from), and for a measurement not after the previous one. When the
+  /// integration fails (the shadow's own trouble, not the rig's) it returns nullopt, `failure()` says why, and
+  /// the shadow restarts from the next measurement.
+  [[nodiscard]] std::optional<Prediction> on_measurement(const RigMeasurement& measurement);
+
+  [[nodiscard]] bool started() const { return simulator_.has_value(); }
+  [[nodiscard]] std::uint64_t resyncs() const { return resyncs_; }
+  [[nodiscard]] std::uint64_t restarts() const { return restarts_; }
+  [[nodiscard]] std::uint64_t dropped_commands() const { return dropped_commands_; }
+  /// Why the last restart happened (empty when none).
+  [[nodiscard]] const std::string& failure() const { return failure_; }
+  [[nodiscard]] const ShadowConfig& config() const { return config_; }
+
+ private:
+  [[nodiscard]] double t_of(std::int64_t stamp_ns) const;
+  void start(const RigMeasurement& m);
+  void resync(const RigMeasurement& m);
+  [[nodiscard]] bool apply_commands_until(std::int64_t stamp_ns, bool enabled);
+  [[nodiscard]] bool advance_to(double t);
+  void hold();
+
+  ShadowConfig config_;
+  std::optional<dynamics::Simulator> simulator_;
+  std::deque<Command> pending_;     ///< by stamp
+  std::int64_t origin_ns_{0};       ///< integration time 0
+  std::int64_t last_stamp_ns_{0};
+  double last_resync_t_{0.0};
+  bool enabled_{false};
+  std::uint64_t last_command_seq_{0};
+  std::uint64_t resyncs_{0};
+  std::uint64_t restarts_{0};
+  std::uint64_t dropped_commands_{0};
+  std::string failure_;
+};
+
+}  // namespace tt::twin_rig
