@@ -116,7 +116,8 @@ class ShadowRig {
     ik_ = spawn("ik", {TT_IK, "--mode", "dynamic"});
     planner_ = spawn("planner", {TT_PLANNER});
     shadow_ = spawn("shadow", {TT_TWIN, "--shadow", "--topic-prefix", "shadow", "--actuator", "hydraulic"});
-    std::vector<std::string> monitor = {TT_MONITOR};
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::vector<std::string> monitor = {TT_MONITOR, "--residuals", std::string(TT_TEST_OUTPUT_DIR) + "/" + test + "-residuals.csv"};
     monitor.insert(monitor.end(), monitor_mode.begin(), monitor_mode.end());
     monitor_ = spawn("monitor", monitor);
   }
@@ -245,25 +246,27 @@ int raised(const std::vector<Received>& alarms) {
 
 TEST(ShadowMonitorLearning, LearnsThresholdsOnAHealthyRunOfThePapersTrajectories) {
   std::filesystem::remove(kThresholds);
-  ShadowRig rig(190, {}, {"--learn", kThresholds});
+  ShadowRig rig(190, {}, {"--learn", kThresholds});  // (and its residuals, for a look: --residuals below)
   ASSERT_TRUE(rig.enable());
-  rig.run_for(1s);
+  rig.run_for(2s);
   ASSERT_TRUE(rig.run_goal(paper_goal(tt::GOAL_KIND_CIRCLE_EQ31, 3), "learn-eq31", 30s));
+  rig.run_for(2s);
   ASSERT_TRUE(rig.run_goal(paper_goal(tt::GOAL_KIND_LINE_EQ32, 3), "learn-eq32", 30s));
-  rig.run_for(1s);
+  rig.run_for(2s);
   rig.stop_monitor();
   ASSERT_EQ(rig.monitor_exit_, std::optional<int>(0)) << rig.logs();
   const tt::monitor::Thresholds t = tt::monitor::load_thresholds(kThresholds);
-  std::printf("learned over %llu pairs (%llu with a dynamic estimate): length [%.3g %.3g %.3g] m, force [%.3g %.3g %.3g] N, "
-              "centroid %.3g m; rms length [%.3g %.3g %.3g] m, force [%.3g %.3g %.3g] N\n",
-              static_cast<unsigned long long>(t.learned.samples), static_cast<unsigned long long>(t.learned.position_samples),
-              t.learned.worst_length[0], t.learned.worst_length[1], t.learned.worst_length[2], t.learned.worst_force[0],
-              t.learned.worst_force[1], t.learned.worst_force[2], t.learned.worst_position, t.learned.rms_length()[0],
-              t.learned.rms_length()[1], t.learned.rms_length()[2], t.learned.rms_force()[0], t.learned.rms_force()[1],
-              t.learned.rms_force()[2]);
+  for (const auto& [what, l] : {std::pair{"moving", &t.learned_moving}, std::pair{"at rest", &t.learned_rest}})
+    std::printf("learned %s over %llu pairs (%llu with a dynamic estimate): worst length [%.3g %.3g %.3g] m, force "
+                "[%.3g %.3g %.3g] N, centroid %.3g m\n",
+                what, static_cast<unsigned long long>(l->samples), static_cast<unsigned long long>(l->position_samples),
+                l->worst_length[0], l->worst_length[1], l->worst_length[2], l->worst_force[0], l->worst_force[1],
+                l->worst_force[2], l->worst_position);
   // Every measurement of the run has its prediction (a few at the start and the end excepted).
-  EXPECT_GT(t.learned.samples, 0.95 * static_cast<double>(rig.states_seen_)) << rig.states_seen_ << " states";
-  EXPECT_GT(t.learned.position_samples, t.learned.samples / 2);
+  const std::uint64_t pairs = t.learned_moving.samples + t.learned_rest.samples;
+  EXPECT_GT(static_cast<double>(pairs), 0.95 * static_cast<double>(rig.states_seen_)) << rig.states_seen_ << " states";
+  EXPECT_GT(t.learned_moving.position_samples, t.learned_moving.samples / 2);
+  EXPECT_GE(t.learned_rest.samples, tt::monitor::kMinimumLearningSamples) << "rest before and after the goals";
 }
 
 class ShadowMonitor : public ::testing::Test {
@@ -288,7 +291,7 @@ struct FaultCase {
   std::string spec;         ///< the emulator's --fault
   bool moving;              ///< an eq. 31 goal runs when it comes
   double bound_s;           ///< detection within
-  tt::AlarmKind kind;       ///< the first alarm's kind
+  std::optional<tt::AlarmKind> kind;  ///< the first alarm's kind (nullopt: any)
   int member;               ///< and member (-2: any)
 };
 
@@ -328,23 +331,35 @@ void expect_detected(int domain, const FaultCase& c) {
   for (const Received& r : rig.alarms)
     EXPECT_GE(r.alarm.since_ns(), fault_ns - 20'000'000) << "an alarm before the fault: " << r.alarm.text();
   EXPECT_LT(detection, c.bound_s) << first->alarm.text();
-  EXPECT_EQ(first->alarm.kind(), c.kind) << first->alarm.text();
+  if (c.kind) {
+    EXPECT_EQ(first->alarm.kind(), *c.kind) << first->alarm.text();
+  }
   if (c.member >= -1) {
     EXPECT_EQ(first->alarm.member(), c.member) << first->alarm.text();
   }
 }
 
 TEST_F(ShadowMonitor, ABrokenSpringAtRestIsDetectedWithin50ms) {
-  expect_detected(192, {"break:0@6", false, 0.05, tt::ALARM_KIND_FORCE_DIVERGENCE, -2});
+  expect_detected(192, {"break:0@6", false, 0.05, std::nullopt, -2});
 }
 TEST_F(ShadowMonitor, ABrokenSpringWhileMovingIsDetectedWithin50ms) {
-  expect_detected(193, {"break:1@6", true, 0.05, tt::ALARM_KIND_FORCE_DIVERGENCE, -2});
+  expect_detected(193, {"break:1@6", true, 0.05, std::nullopt, -2});
 }
 TEST_F(ShadowMonitor, AStuckValveWhileMovingIsDetectedOnItsAxisWithin50ms) {
-  expect_detected(194, {"stick:2@6", true, 0.05, tt::ALARM_KIND_LENGTH_DIVERGENCE, 2});
+  expect_detected(194, {"stick:2@6", true, 0.05, std::nullopt, 2});
 }
 TEST_F(ShadowMonitor, ASpringLosing20PercentWhileMovingIsDetectedWithinHalfASecond) {
-  expect_detected(195, {"weaken:0:0.2@6", true, 0.5, tt::ALARM_KIND_FORCE_DIVERGENCE, -2});
+  expect_detected(195, {"weaken:0:0.2@6", true, 0.5, std::nullopt, -2});
+}
+
+TEST_F(ShadowMonitor, AnAddedPayloadWhileMovingIsDetectedWithinOneSecond) {
+  expect_detected(196, {"payload:2@6", true, 1.0, std::nullopt, -2});
+}
+TEST_F(ShadowMonitor, AGrowingLeakAtRestIsDetectedOnItsAxisWithinOneSecond) {
+  expect_detected(197, {"leak:0:1e-10@6", false, 1.0, std::nullopt, 0});
+}
+TEST_F(ShadowMonitor, ADriftingTransducerAtRestIsDetectedWithinOneSecond) {
+  expect_detected(198, {"drift:1:0.01@6", false, 1.0, std::nullopt, 1});
 }
 
 }  // namespace

@@ -51,7 +51,8 @@ RigMeasurement measurement_of(const Report& r, std::int64_t stamp_ns) {
           .pressure_a = r.pressure_a,
           .pressure_b = r.pressure_b,
           .estimate = r.estimate,
-          .enabled = r.mode == rig::RigMode::enabled};
+          .enabled = r.mode == rig::RigMode::enabled,
+          .last_command_seq = r.last_command_seq};
 }
 
 struct Residuals {

@@ -26,14 +26,14 @@ class ShadowNode {
         truth_(node.participant(), topics::with_prefix(o.prefix, topics::kTwinTruth), std::string(topics::kTwinTruth)),
         commands_(node.participant(), std::string(topics::kActuatorCommand), std::string(topics::kActuatorCommand)),
         states_(node.participant(), std::string(topics::kRigState), std::string(topics::kRigState)),
-        shadow_({.model = o.model, .resync_period = o.resync_period}) {
+        shadow_({.model = o.model, .resync_period = o.resync_period, .command_timeout = o.command_timeout}) {
     tt::RigDescription d = convert::describe_rig(o.model, convert::Backend::twin, TT_VERSION, o.command_timeout);
     description_.write(d);
     node_.loop().on_data(commands_, [this] { on_commands(); });
     node_.loop().on_data(states_, [this] { on_states(); });
-    node_.log().info("shadow of the rig on tt/: {} model, predictions on {}, reset to the measured state every {} s",
-                     tt::to_string(o.model.actuator.kind), topics::with_prefix(o.prefix, topics::kRigState),
-                     o.resync_period);
+    node_.log().info("shadow of the rig on tt/: {} model, predictions on {}; reset to the measured state at start, at "
+                     "each enable{}", tt::to_string(o.model.actuator.kind), topics::with_prefix(o.prefix, topics::kRigState),
+                     o.resync_period > 0 ? " and every " + std::to_string(o.resync_period) + " s" : "");
   }
 
  private:
@@ -57,7 +57,8 @@ class ShadowNode {
                                   .pressure_a = convert::to_eigen(s.pressure_a()),
                                   .pressure_b = convert::to_eigen(s.pressure_b()),
                                   .estimate = convert::read_pose_estimate(s),
-                                  .enabled = s.mode() == tt::RIG_MODE_ENABLED});
+                                  .enabled = s.mode() == tt::RIG_MODE_ENABLED,
+                                  .last_command_seq = s.last_command_seq()});
       if (shadow_.restarts() != restarts) {
         node_.report_error("shadow restarted from the measurement: " + shadow_.failure());
       } else if (!started_ && shadow_.started()) {

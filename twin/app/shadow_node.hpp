@@ -14,7 +14,7 @@ namespace tt::twin_app {
 struct ShadowOptions {
   dynamics::Model model{};
   std::string prefix;           ///< non-empty: the shadow's topics are P/tt/...
-  double resync_period{1.0};    ///< [s]; 0: never
+  double resync_period{0.0};    ///< [s]; 0: only at start and at each enable
   double command_timeout{0.2};  ///< described in its RigDescription as the twin's [s]
 };
 

@@ -50,7 +50,8 @@ The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig
   --shadow                 shadow mode (needs --topic-prefix): read the rig's tt/ik/command and tt/rig/state,
                            predict each measurement with this model and publish the prediction as P/tt/rig/state
                            (stamped as the measurement), the plant as P/tt/twin/truth (twin/app/README.md)
-  --resync-period S        shadow: reset to the rig's measured state every S seconds (default 1; 0: never)
+  --resync-period S        shadow: also reset to the rig's measured state every S seconds (default 0: only at
+                           start and whenever the rig is enabled again)
   --enabled                start ENABLED instead of DISABLED
   --time-base wall|sim     default $TT_TIME_BASE, else wall
 )";
@@ -67,7 +68,7 @@ struct TwinOptions {
   std::uint64_t seed{1};
   std::string prefix;
   bool shadow{false};
-  double resync_period{1.0};
+  double resync_period{0.0};
   bool enabled{false};
   dds::TimeBase time_base{dds::TimeBase::wall};
 };

@@ -36,11 +36,14 @@ const char* to_string(AlarmKind kind) {
 }
 
 Detector::Detector(Thresholds thresholds) : thresholds_(std::move(thresholds)) {
-  for (int i = 0; i < 3; ++i) {
-    channels_[i] = {.kind = AlarmKind::length_divergence, .member = i};
-    channels_[3 + i] = {.kind = AlarmKind::force_divergence, .member = i};
+  for (auto* channels : {&channels_, &mean_channels_}) {
+    const bool mean = channels == &mean_channels_;
+    for (int i = 0; i < 3; ++i) {
+      (*channels)[i] = {.kind = AlarmKind::length_divergence, .member = i, .mean = mean};
+      (*channels)[3 + i] = {.kind = AlarmKind::force_divergence, .member = i, .mean = mean};
+    }
+    (*channels)[6] = {.kind = AlarmKind::pose_divergence, .member = -1, .mean = mean};
   }
-  channels_[6] = {.kind = AlarmKind::pose_divergence, .member = -1};
 }
 
 void Detector::check(Channel& c, double residual, double threshold, std::int64_t stamp_ns,
@@ -56,26 +59,34 @@ void Detector::check(Channel& c, double residual, double threshold, std::int64_t
     c.over = 0;
     ++c.under;
   }
+  const std::string over_what = c.mean ? " (mean of " + std::to_string(thresholds_.mean_window) + " samples)" : "";
   if (!c.standing && c.over >= thresholds_.persistence) {
     c.standing = true;
     c.worst = magnitude;
     out.push_back({c.kind, c.member, true, residual, threshold, c.since_ns, stamp_ns,
-                   describe(c.kind, c.member, true, residual, threshold)});
+                   describe(c.kind, c.member, true, residual, threshold) + over_what});
   } else if (c.standing && c.under >= thresholds_.persistence) {
     c.standing = false;
     out.push_back({c.kind, c.member, false, c.worst, threshold, c.since_ns, stamp_ns,
-                   describe(c.kind, c.member, false, c.worst, threshold)});
+                   describe(c.kind, c.member, false, c.worst, threshold) + over_what});
   }
 }
 
-std::vector<AlarmEvent> Detector::update(const Residual& r) {
+std::vector<AlarmEvent> Detector::update(std::array<Channel, 7>& channels, const Bounds& b, const Residual& r) {
   std::vector<AlarmEvent> out;
   for (int i = 0; i < 3; ++i) {
-    check(channels_[i], r.length[i], thresholds_.length[i], r.stamp_ns, out);
-    check(channels_[3 + i], r.force[i], thresholds_.force[i], r.stamp_ns, out);
+    check(channels[i], r.length[i], b.length[i], r.stamp_ns, out);
+    check(channels[3 + i], r.force[i], b.force[i], r.stamp_ns, out);
   }
-  if (r.position && thresholds_.position > 0) check(channels_[6], *r.position, thresholds_.position, r.stamp_ns, out);
+  if (r.position && b.position > 0) check(channels[6], *r.position, b.position, r.stamp_ns, out);
   return out;
+}
+
+std::vector<AlarmEvent> Detector::update(const Residual& r) { return update(channels_, thresholds_.of(r), r); }
+
+std::vector<AlarmEvent> Detector::update_mean(const Residual& mean) {
+  if (thresholds_.mean_window < 1) return {};
+  return update(mean_channels_, thresholds_.of_mean(mean), mean);
 }
 
 std::vector<AlarmEvent> Detector::prediction(bool lost, std::int64_t stamp_ns, const std::string& why) {
@@ -91,6 +102,7 @@ std::vector<AlarmEvent> Detector::prediction(bool lost, std::int64_t stamp_ns, c
 int Detector::standing() const {
   int n = lost_ ? 1 : 0;
   for (const Channel& c : channels_) n += c.standing ? 1 : 0;
+  for (const Channel& c : mean_channels_) n += c.standing ? 1 : 0;
   return n;
 }
 

@@ -60,6 +60,7 @@ void fit_to_lengths(const dynamics::Model& model, dynamics::State& s, const Vec3
 void validate(const ShadowConfig& c) {
   if (!(c.resync_period >= 0) || !std::isfinite(c.resync_period))
     throw std::invalid_argument("resync_period must be >= 0 (0: never)");
+  if (!(c.command_timeout > 0) || !std::isfinite(c.command_timeout)) throw std::invalid_argument("command_timeout must be > 0");
   dynamics::validate(c.model);
 }
 
@@ -123,6 +124,7 @@ void ShadowTwin::start(const RigMeasurement& m) {
 void ShadowTwin::hold() {
   const Vec3 length = simulator_->command().length;
   simulator_->set_command(rig::make_safe(config_.model.mechanism.actuator, length, Vec3::Zero()).length, Vec3::Zero());
+  held_ = true;
 }
 
 bool ShadowTwin::advance_to(double t) {
@@ -134,20 +136,33 @@ bool ShadowTwin::advance_to(double t) {
 }
 
 // Each command from its stamp on, l_cmd(t) = length + rate (t - stamp), within the stroke; one stamped before
-// the shadow's present (it came late) is applied at the present, along its own ramp.
-bool ShadowTwin::apply_commands_until(std::int64_t stamp_ns, bool enabled) {
+// the shadow's present (it came late) is applied at the present, along its own ramp, and one stamped after the
+// measurement (a stamp ahead of the rig's clock) at the measurement.
+bool ShadowTwin::apply_commands(const RigMeasurement& m) {
   const ActuatorLimits& limits = config_.model.mechanism.actuator;
-  while (!pending_.empty() && pending_.front().stamp_ns <= stamp_ns) {
+  const double t = t_of(m.stamp_ns);
+  const auto applied = [&](const Command& c) {
+    return m.last_command_seq > 0 ? c.seq <= m.last_command_seq : c.stamp_ns <= m.stamp_ns && enabled_ && m.enabled;
+  };
+  const auto due = [&](const Command& c) { return m.last_command_seq > 0 ? c.seq <= m.last_command_seq : c.stamp_ns <= m.stamp_ns; };
+  while (!pending_.empty() && due(pending_.front())) {
     const Command c = pending_.front();
     pending_.pop_front();
-    if (!enabled) continue;
+    if (!applied(c)) continue;
     const double t_stamp = t_of(c.stamp_ns);
-    if (!advance_to(t_stamp)) return false;
+    if (!advance_to(std::min(t_stamp, t))) return false;
     const double since_stamp = simulator_->state().t - t_stamp;
     const rig::SafeCommand safe = rig::make_safe(limits, c.length, c.rate);
     const rig::SafeCommand now = rig::make_safe(limits, safe.length + safe.rate * since_stamp, safe.rate);
     simulator_->set_command(now.length, now.rate);
     last_command_seq_ = c.seq;
+    last_command_t_ = t_stamp;
+    held_ = false;
+  }
+  // The follower's timeout: the last ramp stops where it stands at stamp + timeout.
+  if (!held_ && t - last_command_t_ > config_.command_timeout) {
+    if (!advance_to(std::max(simulator_->state().t, last_command_t_ + config_.command_timeout))) return false;
+    hold();
   }
   return true;
 }
@@ -162,12 +177,13 @@ std::optional<Prediction> ShadowTwin::on_measurement(const RigMeasurement& m) {
   if (m.stamp_ns <= last_stamp_ns_) return std::nullopt;
   last_stamp_ns_ = m.stamp_ns;
   const double t = t_of(m.stamp_ns);
-  if (!apply_commands_until(m.stamp_ns, enabled_ && m.enabled) || !advance_to(t)) {
+  if (!apply_commands(m) || !advance_to(t)) {
     simulator_.reset();
     ++restarts_;
     return std::nullopt;
   }
   if (enabled_ && !m.enabled) hold();
+  const bool enabled_again = !enabled_ && m.enabled;
   enabled_ = m.enabled;
 
   Prediction p;
@@ -175,8 +191,8 @@ std::optional<Prediction> ShadowTwin::on_measurement(const RigMeasurement& m) {
   p.plant = simulator_->sample();
   p.predicted = sensed(config_.model, p.plant);
   p.last_command_seq = last_command_seq_;
-  if (config_.resync_period > 0 && t - last_resync_t_ >= config_.resync_period &&
-      m.estimate.kind == estimation::EstimateKind::dynamic) {
+  const bool periodic = config_.resync_period > 0 && t - last_resync_t_ >= config_.resync_period;
+  if ((periodic || enabled_again) && m.estimate.kind == estimation::EstimateKind::dynamic) {
     resync(m);
     p.resynced = true;
   }

@@ -32,6 +32,8 @@ class Detector {
   explicit Detector(Thresholds thresholds);
   /// The alarms this residual raised or cleared.
   [[nodiscard]] std::vector<AlarmEvent> update(const Residual& residual);
+  /// The alarms this mean residual (MeanFilter over thresholds().mean_window) raised or cleared.
+  [[nodiscard]] std::vector<AlarmEvent> update_mean(const Residual& mean);
   /// The shadow's predictions stopped (lost = true) or came back, at `stamp_ns`.
   [[nodiscard]] std::vector<AlarmEvent> prediction(bool lost, std::int64_t stamp_ns, const std::string& why);
   /// Alarms standing now.
@@ -42,6 +44,7 @@ class Detector {
   struct Channel {
     AlarmKind kind;
     int member;
+    bool mean{false};
     int over{0};
     int under{0};
     bool standing{false};
@@ -51,7 +54,10 @@ class Detector {
   void check(Channel& c, double residual, double threshold, std::int64_t stamp_ns, std::vector<AlarmEvent>& out) const;
 
   Thresholds thresholds_;
-  std::array<Channel, 7> channels_;  ///< length 0..2, force 0..2, position
+  [[nodiscard]] std::vector<AlarmEvent> update(std::array<Channel, 7>& channels, const Bounds& b, const Residual& r);
+
+  std::array<Channel, 7> channels_;       ///< length 0..2, force 0..2, position
+  std::array<Channel, 7> mean_channels_;  ///< the same, of the means
   bool lost_{false};
   std::int64_t lost_since_ns_{0};
 };

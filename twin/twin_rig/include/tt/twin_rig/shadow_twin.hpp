@@ -4,18 +4,24 @@
 // monitor compares the two (services/monitor); this core knows neither DDS nor clocks.
 //
 // Time is the measurements'. Each measurement's stamp is the shadow's next instant: it integrates up to it,
-// applying the commands stamped before it from their stamps on (first-order hold, as the rig's command
-// follower interprets the stream), and predicts there. So a prediction pairs with one measurement by its stamp,
+// applying the commands the rig says it has applied by then (RigState.last_command_seq), and predicts there.
+// A command applies from its stamp when that is after the previous measurement, and otherwise at the previous
+// measurement's instant, along its first-order hold from its stamp (as the rig's command follower extrapolates
+// it): so a command that reached the rig late, which on a loaded host is tens of milliseconds, is late in the
+// shadow too (to within one measurement period) instead of being a residual of speed x lateness. A rig that
+// reports no sequence number (0) has its commands applied at their stamps. So a prediction pairs with one measurement by its stamp,
 // on the wall clock of a bridge as in the sim time of a twin, and a slow shadow falls behind rather than
 // mispredicting.
 //
-// Synchronisation without following a fault. The shadow starts from the rig's first estimated state, and every
-// `resync_period` it is reset to the rig's measured state (the dynamic pose estimate, the measured chamber
-// pressures), after it has predicted that instant. A prediction is therefore always the nominal model run open
-// loop over at most one period from a measured state: on a healthy rig its error stays at what sensor noise,
-// the estimate's error and the command stream's timing give over a period (it cannot drift), and on a broken
-// one it is the broken physics over that period again after every reset, so a fault shows in every window
-// instead of being absorbed.
+// Synchronisation without following a fault. The shadow starts from the rig's estimated state moved onto its
+// measured lengths and rates, and is reset to the measured state the same way whenever the rig is enabled again
+// (an operator's reset after a fault: the rig may stand anywhere by then), after predicting that instant.
+// Between these it is not reset: the same commands drive the same closed-loop actuators, so the lengths are
+// pinned to the command stream and the orientation settles by statics, and a healthy shadow cannot drift (the
+// residual stays in the learned band over whole runs, tests/monitor), while a broken rig is not pulled along.
+// A periodic reset (`resync_period`) is there for rigs whose model leaves slow states free; on the hardware
+// path it costs more than it gives: a reset to a moving rig's estimate carries the estimate's error (issue 13)
+// into the prediction (measured: 16 mm, 231 N after a 1 s reset on eq. 32).
 //
 // Mode. The shadow mirrors the rig's reported mode instead of reading tt/rig/control: commands stamped while
 // the rig reports ENABLED are applied, others dropped (the rig refused them), and when the rig leaves ENABLED
@@ -34,8 +40,11 @@ namespace tt::twin_rig {
 
 struct ShadowConfig {
   dynamics::Model model{};
-  /// Period of the reset to the rig's measured state; 0: never (the shadow runs open loop from its start) [s].
-  double resync_period{1.0};
+  /// Period of a reset to the rig's measured state besides those at start and at each enable; 0: none [s].
+  double resync_period{0.0};
+  /// The rig's command timeout: a stream that stops holds its target from its last command's stamp plus this on,
+  /// as the rig's command follower does (a stream ends at rest with a rate that is small, not zero) [s].
+  double command_timeout{0.2};
 };
 
 /// Throws std::invalid_argument naming the bad field.
@@ -49,6 +58,7 @@ struct RigMeasurement {
   Vec3 pressure_b{Vec3::Zero()};     ///< hydraulic only [Pa]
   estimation::Estimate estimate;     ///< the rig's pose estimate
   bool enabled{false};               ///< the rig reports ENABLED
+  std::uint64_t last_command_seq{0}; ///< the latest command the rig applied (0: it does not say)
 };
 
 /// What the shadow expects the rig to have reported at a measurement's instant.
@@ -91,7 +101,7 @@ class ShadowTwin {
   [[nodiscard]] double t_of(std::int64_t stamp_ns) const;
   void start(const RigMeasurement& m);
   void resync(const RigMeasurement& m);
-  [[nodiscard]] bool apply_commands_until(std::int64_t stamp_ns, bool enabled);
+  [[nodiscard]] bool apply_commands(const RigMeasurement& m);
   [[nodiscard]] bool advance_to(double t);
   void hold();
 
@@ -101,6 +111,8 @@ class ShadowTwin {
   std::int64_t origin_ns_{0};       ///< integration time 0
   std::int64_t last_stamp_ns_{0};
   double last_resync_t_{0.0};
+  double last_command_t_{0.0};      ///< stamp of the latest command applied, integration time [s]
+  bool held_{true};                 ///< the command stands still (no ramp to stop)
   bool enabled_{false};
   std::uint64_t last_command_seq_{0};
   std::uint64_t resyncs_{0};
