@@ -22,7 +22,7 @@ rm -f "$results"/*.xml "$results"/*.json
 
 status=0
 echo "== tests without DDS"
-ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'dds|replay' --output-junit "$results/unit.xml" || status=1
+ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'dds|replay|campaign' --output-junit "$results/unit.xml" || status=1
 
 echo "== DDS tests (labels dds, replay)"
 netns=()
@@ -41,11 +41,11 @@ dds_ran=0
 if [ ${#netns[@]} -gt 0 ]; then
   dds_ran=1
   "${netns[@]}" bash -c 'ip link set lo up &&
-      exec ctest --test-dir "$0" --output-on-failure -L "dds|replay" --output-junit "$1"' "$build" "$results/dds.xml" ||
+      exec ctest --test-dir "$0" --output-on-failure -L "dds|replay" -LE campaign --output-junit "$1"' "$build" "$results/dds.xml" ||
     status=1
 elif [ "$allow_skip" = ON ]; then
   dds_ran=1
-  ctest --test-dir "$build" --output-on-failure -L 'dds|replay' --output-junit "$results/dds.xml" || status=1
+  ctest --test-dir "$build" --output-on-failure -L 'dds|replay' -LE campaign --output-junit "$results/dds.xml" || status=1
 fi
 
 # Shared-memory files that a killed participant could not remove (fastdds shm clean, plus unmapped port files).

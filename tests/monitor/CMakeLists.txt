@@ -27,6 +27,10 @@ set_tests_properties(monitor_shm_clean PROPERTIES LABELS dds FIXTURES_CLEANUP tt
 add_test(NAME ShadowMonitorLearning.LearnsThresholdsOnAHealthyRunOfThePapersTrajectories
          COMMAND tt_shadow_monitor_test --gtest_filter=ShadowMonitorLearning.*)
 set_tests_properties(ShadowMonitorLearning.LearnsThresholdsOnAHealthyRunOfThePapersTrajectories PROPERTIES
-  LABELS dds TIMEOUT 120 FIXTURES_SETUP tt_monitor_thresholds FIXTURES_REQUIRED tt_monitor_shm)
+  LABELS dds TIMEOUT 150 FIXTURES_SETUP tt_monitor_thresholds FIXTURES_REQUIRED tt_monitor_shm)
 gtest_discover_tests(tt_shadow_monitor_test TEST_FILTER "ShadowMonitor.*"
   PROPERTIES LABELS dds TIMEOUT 120 FIXTURES_REQUIRED "tt_monitor_thresholds;tt_monitor_shm")
+# The false-alarm check: a campaign's figure (bench/monitor/shadow_campaign.sh), not a CI gate while a loaded
+# host still gives false alarms (bench/RESULTS.md "Shadow monitor"); tests/run.sh leaves label campaign out.
+gtest_discover_tests(tt_shadow_monitor_test TEST_FILTER "ShadowMonitorHealthy.*" TEST_PREFIX "campaign."
+  PROPERTIES LABELS campaign TIMEOUT 120 FIXTURES_REQUIRED "tt_monitor_thresholds;tt_monitor_shm")

@@ -125,12 +125,14 @@ TEST(MeanFilter, IsTheMeanOfTheLastWindowOfOneClassAndRestartsWhenTheClassChange
 TEST(Detector, AMeanOverItsBoundRaisesAnAlarmThatSaysItIsAMean) {
   Thresholds t = unit_thresholds(1);
   t.mean_window = 4;
+  t.mean_persistence = 2;
   t.moving_mean.length = Vec3::Constant(1e-4);
   t.moving_mean.force = Vec3::Constant(0.5);
   t.moving_mean.position = 1e-4;
   t.rest_mean = t.moving_mean;
   Detector d(t);
-  const std::vector<AlarmEvent> e = d.update_mean(at(0, 0.8));
+  EXPECT_TRUE(d.update_mean(at(0, 0.8)).empty()) << "mean_persistence 2";
+  const std::vector<AlarmEvent> e = d.update_mean(at(1, 0.8));
   ASSERT_EQ(e.size(), 1U);
   EXPECT_NE(e[0].text.find("mean of 4 samples"), std::string::npos) << e[0].text;
   EXPECT_TRUE(d.update(at(0, 0.8)).empty()) << "the sample itself is under its bound";

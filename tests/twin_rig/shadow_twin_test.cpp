@@ -189,5 +189,42 @@ TEST(ShadowTwin, StartsOnAPoseIgnoresStaleMeasurementsAndDropsCommandsTheRigRefu
   EXPECT_THROW(ShadowTwin({.model = model, .resync_period = -1.0}), std::invalid_argument);
 }
 
+// The rig's own sequence numbers say when a command took effect: a command the rig reports applying only 30 ms
+// after its stamp (it came late) takes effect then in the shadow too, along its ramp from its stamp; and a
+// stream that stops holds its last ramp at stamp + command timeout, as the rig's follower does.
+TEST(ShadowTwin, AppliesCommandsWhenTheRigSaysItDidAndHoldsAStoppedStreamAfterTheTimeout) {
+  dynamics::Model model;
+  Vec3 force;
+  const dynamics::State s0 = dynamics::equilibrium_state(model, Vec3(0.0, 0.0, 0.5), &force);
+  const Vec3 hold = dynamics::holding_command(model, s0, force);
+  const dynamics::Sample sample = dynamics::make_sample(model, s0, {.length = hold});
+  estimation::Estimate e;
+  e.kind = estimation::EstimateKind::dynamic;
+  e.r_world = s0.r_world;
+  e.q_world_platform = s0.q_world_platform;
+  RigMeasurement m{.stamp_ns = 0, .measured = sensed(model, sample), .estimate = e, .enabled = true, .last_command_seq = 0};
+  ShadowTwin shadow({.model = model, .resync_period = 0.0, .command_timeout = 0.2});
+  EXPECT_FALSE(shadow.on_measurement(m));
+  const Vec3 rate = Vec3::Constant(0.01);
+  shadow.on_command({.seq = 1, .stamp_ns = 5'000'000, .length = hold, .rate = Vec3::Zero()});
+  shadow.on_command({.seq = 2, .stamp_ns = 10'000'000, .length = hold, .rate = rate});
+  const auto at = [&](std::int64_t stamp_ns, std::uint64_t seq) {
+    m.stamp_ns = stamp_ns;
+    m.last_command_seq = seq;
+    const std::optional<Prediction> p = shadow.on_measurement(m);
+    EXPECT_TRUE(p);
+    return p ? p->plant.command : dynamics::CommandSample{};
+  };
+  EXPECT_LT(max_abs(at(20'000'000, 1).length - hold), 1e-12) << "seq 2 not applied yet by the rig: the shadow holds";
+  const dynamics::CommandSample late = at(40'000'000, 2);
+  EXPECT_LT(max_abs(late.length - (hold + rate * 0.030)), 1e-9) << "applied at 40 ms along its ramp from 10 ms";
+  EXPECT_EQ(late.rate, rate);
+  EXPECT_LT(max_abs(at(200'000'000, 2).length - (hold + rate * 0.190)), 1e-9);
+  const dynamics::CommandSample held = at(500'000'000, 2);
+  EXPECT_LT(max_abs(held.length - (hold + rate * 0.200)), 1e-9) << "held at stamp + timeout";
+  EXPECT_EQ(held.rate, Vec3::Zero());
+  EXPECT_LT(max_abs(at(900'000'000, 2).length - (hold + rate * 0.200)), 1e-9);
+}
+
 }  // namespace
 }  // namespace tt::twin_rig

@@ -26,7 +26,10 @@ class ShadowNode {
         truth_(node.participant(), topics::with_prefix(o.prefix, topics::kTwinTruth), std::string(topics::kTwinTruth)),
         commands_(node.participant(), std::string(topics::kActuatorCommand), std::string(topics::kActuatorCommand)),
         states_(node.participant(), std::string(topics::kRigState), std::string(topics::kRigState)),
-        shadow_({.model = o.model, .resync_period = o.resync_period, .command_timeout = o.command_timeout}) {
+        shadow_({.model = o.model,
+                 .commands = o.wall_time ? twin_rig::CommandInterpretation::follower : twin_rig::CommandInterpretation::lockstep,
+                 .resync_period = o.resync_period,
+                 .command_timeout = o.command_timeout}) {
     tt::RigDescription d = convert::describe_rig(o.model, convert::Backend::twin, TT_VERSION, o.command_timeout);
     description_.write(d);
     node_.loop().on_data(commands_, [this] { on_commands(); });

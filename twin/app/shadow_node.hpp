@@ -15,7 +15,8 @@ struct ShadowOptions {
   dynamics::Model model{};
   std::string prefix;           ///< non-empty: the shadow's topics are P/tt/...
   double resync_period{0.0};    ///< [s]; 0: only at start and at each enable
-  double command_timeout{0.2};  ///< described in its RigDescription as the twin's [s]
+  double command_timeout{0.2};  ///< the rig's, and described in its RigDescription as the twin's [s]
+  bool wall_time{true};         ///< the rig runs in wall time: its commands go through rig::CommandFollower
 };
 
 /// Serves until SIGINT/SIGTERM. Throws std::invalid_argument for an empty prefix (the shadow would publish on

@@ -301,7 +301,8 @@ int run_twin_node(int argc, char** argv) {
       run_shadow_node(node, {.model = options.model,
                              .prefix = options.prefix,
                              .resync_period = options.resync_period,
-                             .command_timeout = options.command_timeout});
+                             .command_timeout = options.command_timeout,
+                             .wall_time = options.time_base == dds::TimeBase::wall});
       return 0;
     }
     TwinNode twin(node, std::move(options));

@@ -60,12 +60,13 @@ void Detector::check(Channel& c, double residual, double threshold, std::int64_t
     ++c.under;
   }
   const std::string over_what = c.mean ? " (mean of " + std::to_string(thresholds_.mean_window) + " samples)" : "";
-  if (!c.standing && c.over >= thresholds_.persistence) {
+  const int persistence = c.mean ? thresholds_.mean_persistence : thresholds_.persistence;
+  if (!c.standing && c.over >= persistence) {
     c.standing = true;
     c.worst = magnitude;
     out.push_back({c.kind, c.member, true, residual, threshold, c.since_ns, stamp_ns,
                    describe(c.kind, c.member, true, residual, threshold) + over_what});
-  } else if (c.standing && c.under >= thresholds_.persistence) {
+  } else if (c.standing && c.under >= persistence) {
     c.standing = false;
     out.push_back({c.kind, c.member, false, c.worst, threshold, c.since_ns, stamp_ns,
                    describe(c.kind, c.member, false, c.worst, threshold) + over_what});

@@ -37,6 +37,9 @@ Alarms go to tt/monitor/alarm (raised and cleared), and to the log.
                       or a RigControl DISABLE or ESTOP request to the rig (tt/rig/control)
   --lost-after S      no prediction for S seconds of measurements: a prediction_lost alarm (default 0.5)
   --duration S        stop after S seconds (default: run until SIGINT/SIGTERM)
+  --check-centroid    also compare the rig's estimated centroid with the shadow's (off by default: on the
+                      hardware path the estimate's own error, 1 to 3 mm in motion and history-dependent at rest,
+                      varies from run to run more than any bound learned on one run)
   --residuals FILE    also write every residual as CSV (stamp_ns, length 0..2 [m], force 0..2 [N], centroid [m],
                       at_rest 0/1)
   --time-base wall|sim  default $TT_TIME_BASE, else wall
@@ -63,6 +66,7 @@ struct Options {
   double lost_after{0.5};
   double duration{0.0};
   std::optional<std::string> residuals_file;
+  bool check_centroid{false};
   tt::dds::TimeBase time_base{tt::dds::TimeBase::wall};
 };
 
@@ -190,7 +194,7 @@ class MonitorNode {
     // At rest as commanded (the prediction's rates), not as measured: a fault that sets the rig moving must be
     // judged by the rest bounds it broke, not by the looser ones of motion.
     r.at_rest = rest_.update(r.stamp_ns, to_eigen(p.length_rate_measured()));
-    if (m.pose_valid() && m.pose_estimate_kind() == tt::POSE_ESTIMATE_DYNAMIC && p.pose_valid())
+    if (options_.check_centroid && m.pose_valid() && m.pose_estimate_kind() == tt::POSE_ESTIMATE_DYNAMIC && p.pose_valid())
       r.position = (to_eigen(m.position_estimate_base()) - to_eigen(p.position_estimate_base())).norm();
     if (residuals_)
       std::fprintf(residuals_.get(), "%lld,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.9g,%d\n", static_cast<long long>(r.stamp_ns), r.length[0],
@@ -287,6 +291,7 @@ int main(int argc, char** argv) {
     o.lost_after = args.positive("--lost-after", o.lost_after);
     o.duration = args.number("--duration", 0.0);
     o.residuals_file = args.value("--residuals");
+    o.check_centroid = args.flag("--check-centroid");
     o.time_base = tt::dds::time_base_from(args.value("--time-base"));
     args.finish();
     if (o.thresholds_file.has_value() == o.learn_file.has_value())

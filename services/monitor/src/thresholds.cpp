@@ -114,6 +114,7 @@ Thresholds learn_thresholds(const HealthyRun& healthy, double margin, int persis
   }
   if (healthy.mean_window > 0 && healthy.moving_mean.samples >= kMinimumLearningSamples) {
     t.mean_window = healthy.mean_window;
+    t.mean_persistence = std::max(1, healthy.mean_window / 5);
     t.moving_mean = bounds_of(healthy.moving_mean, margin);
     t.rest_mean = healthy.rest_mean.samples >= kMinimumLearningSamples ? bounds_of(healthy.rest_mean, margin) : t.moving_mean;
     for (int i = 0; i < 3; ++i) {
@@ -143,6 +144,8 @@ Thresholds load_thresholds(const std::filesystem::path& path) {
     t.mean_window = j.value("mean_window", 0);
     if (t.mean_window < 0) throw std::runtime_error("mean_window: must be >= 0 (0: means not checked)");
     if (t.mean_window > 0) {
+      t.mean_persistence = j.at("mean_persistence").get<int>();
+      if (t.mean_persistence < 1) throw std::runtime_error("mean_persistence: must be >= 1");
       t.moving_mean = bounds_from(j.at("moving_mean"), "moving_mean");
       t.rest_mean = bounds_from(j.at("rest_mean"), "rest_mean");
     }
@@ -178,6 +181,7 @@ void save_thresholds(const std::filesystem::path& path, const Thresholds& t, con
               {"moving_mean", statistics_json(t.learned_moving_mean)},
               {"rest_mean", statistics_json(t.learned_rest_mean)}}}};
   if (t.mean_window > 0) {
+    j["mean_persistence"] = t.mean_persistence;
     j["moving_mean"] = bounds_json(t.moving_mean);
     j["rest_mean"] = bounds_json(t.rest_mean);
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tt/core/time.hpp"
+#include "tt/rig_safety/command_follower.hpp"
 #include "tt/rig_safety/rig_safety.hpp"
 
 namespace tt::twin_rig {
@@ -73,7 +74,8 @@ estimation::Measurement sensed(const dynamics::Model& model, const dynamics::Sam
   return {s.t, s.length, s.length_rate, force};
 }
 
-ShadowTwin::ShadowTwin(ShadowConfig config) : config_(std::move(config)) { validate(config_); }
+ShadowTwin::ShadowTwin(ShadowConfig config)
+    : config_((validate(config), std::move(config))), follower_(config_.command_timeout) {}
 
 double ShadowTwin::t_of(std::int64_t stamp_ns) const { return seconds(stamp_ns - origin_ns_); }
 
@@ -149,6 +151,15 @@ bool ShadowTwin::apply_commands(const RigMeasurement& m) {
     const Command c = pending_.front();
     pending_.pop_front();
     if (!applied(c)) continue;
+    if (config_.commands == CommandInterpretation::follower) {
+      // Taken by the rig between the previous measurement and this one: at the previous one, or at its stamp.
+      const std::int64_t taken_ns = std::clamp(c.stamp_ns, previous_stamp_ns_, m.stamp_ns);
+      const rig::SafeCommand safe = rig::make_safe(limits, c.length, c.rate);
+      follower_.on_command(safe.length, safe.rate, c.stamp_ns, taken_ns, taken_ns - c.stamp_ns);
+      last_command_seq_ = c.seq;
+      held_ = false;
+      continue;
+    }
     const double t_stamp = t_of(c.stamp_ns);
     if (!advance_to(std::min(t_stamp, t))) return false;
     const double since_stamp = simulator_->state().t - t_stamp;
@@ -160,11 +171,26 @@ bool ShadowTwin::apply_commands(const RigMeasurement& m) {
     held_ = false;
   }
   // The follower's timeout: the last ramp stops where it stands at stamp + timeout.
-  if (!held_ && t - last_command_t_ > config_.command_timeout) {
+  if (config_.commands == CommandInterpretation::lockstep && !held_ && t - last_command_t_ > config_.command_timeout) {
     if (!advance_to(std::max(simulator_->state().t, last_command_t_ + config_.command_timeout))) return false;
     hold();
   }
   return true;
+}
+
+// The simulator's command from its present to t: the chord to the follower's target at t.
+void ShadowTwin::steer_to(double t) {
+  const std::optional<rig::FollowerTarget> target = follower_.target(origin_ns_ + nanoseconds(t));
+  if (!target) return;  // no command since the enable: the hold stays
+  const ActuatorLimits& limits = config_.model.mechanism.actuator;
+  const rig::SafeCommand end = rig::make_safe(limits, target->length, target->rate);
+  const double span = t - simulator_->state().t;
+  if (span < 1e-6) {
+    simulator_->set_command(end.length, end.rate);
+    return;
+  }
+  const Vec3 from = simulator_->command().length;
+  simulator_->set_command(rig::make_safe(limits, from, (end.length - from) / span).length, (end.length - from) / span);
 }
 
 std::optional<Prediction> ShadowTwin::on_measurement(const RigMeasurement& m) {
@@ -175,9 +201,13 @@ std::optional<Prediction> ShadowTwin::on_measurement(const RigMeasurement& m) {
     return std::nullopt;
   }
   if (m.stamp_ns <= last_stamp_ns_) return std::nullopt;
+  previous_stamp_ns_ = last_stamp_ns_;
   last_stamp_ns_ = m.stamp_ns;
   const double t = t_of(m.stamp_ns);
-  if (!apply_commands(m) || !advance_to(t)) {
+  if (config_.commands == CommandInterpretation::follower && !enabled_ && m.enabled) follower_.reset();
+  const bool applied = apply_commands(m);
+  if (applied && config_.commands == CommandInterpretation::follower && enabled_ && m.enabled) steer_to(t);
+  if (!applied || !advance_to(t)) {
     simulator_.reset();
     ++restarts_;
     return std::nullopt;

@@ -43,6 +43,9 @@ struct Thresholds {
   Bounds moving_mean;
   Bounds rest_mean;
   int mean_window{0};
+  /// Consecutive means over a bound before an alarm (and under it before it clears): a fifth of the window by
+  /// default, as a mean's excursion lasting a few samples is a healthy run's, while a bias stays.
+  int mean_persistence{1};
   int persistence{3};          ///< consecutive samples over a threshold before an alarm is raised (and under it before it clears)
   double margin{0.0};          ///< what the worst healthy residuals were multiplied by
   ResidualStatistics learned_moving;  ///< the healthy run they come from

@@ -5,11 +5,14 @@
 //
 // Time is the measurements'. Each measurement's stamp is the shadow's next instant: it integrates up to it,
 // applying the commands the rig says it has applied by then (RigState.last_command_seq), and predicts there.
-// A command applies from its stamp when that is after the previous measurement, and otherwise at the previous
-// measurement's instant, along its first-order hold from its stamp (as the rig's command follower extrapolates
-// it): so a command that reached the rig late, which on a loaded host is tens of milliseconds, is late in the
-// shadow too (to within one measurement period) instead of being a residual of speed x lateness. A rig that
-// reports no sequence number (0) has its commands applied at their stamps. So a prediction pairs with one measurement by its stamp,
+// How a command then moves the actuators' target is the rig's: in lockstep a first-order hold from its stamp
+// (applied at the previous measurement's instant when that is later); on a real-time rig the command follower
+// tt-bridge runs (rig::CommandFollower: extrapolated from its stamp, a step blended in over 30 ms, held after the
+// timeout), fed each command at the instant the rig took it, and steered along by chords from measurement to
+// measurement as tt-twin in wall time steers its plant. So a command that reached the rig late, which on a
+// loaded host is tens of milliseconds, is late in the shadow too (to within one measurement period) instead of
+// being a residual of speed x lateness. A rig that reports no sequence number (0) has its commands applied at
+// their stamps. So a prediction pairs with one measurement by its stamp,
 // on the wall clock of a bridge as in the sim time of a twin, and a slow shadow falls behind rather than
 // mispredicting.
 //
@@ -34,12 +37,20 @@
 
 #include "tt/dynamics/simulator.hpp"
 #include "tt/estimation/pose_estimator.hpp"
+#include "tt/rig_safety/command_follower.hpp"
 #include "tt/twin_rig/twin_rig.hpp"
 
 namespace tt::twin_rig {
 
+/// How the rig turns its command stream into its actuators' target, which the shadow must do alike.
+enum class CommandInterpretation {
+  lockstep,  ///< each command a first-order hold from its stamp (tt-twin in sim time)
+  follower,  ///< rig::CommandFollower, as tt-bridge and tt-twin in wall time: extrapolated, blended, held
+};
+
 struct ShadowConfig {
   dynamics::Model model{};
+  CommandInterpretation commands{CommandInterpretation::lockstep};
   /// Period of a reset to the rig's measured state besides those at start and at each enable; 0: none [s].
   double resync_period{0.0};
   /// The rig's command timeout: a stream that stops holds its target from its last command's stamp plus this on,
@@ -102,14 +113,17 @@ class ShadowTwin {
   void start(const RigMeasurement& m);
   void resync(const RigMeasurement& m);
   [[nodiscard]] bool apply_commands(const RigMeasurement& m);
+  void steer_to(double t);
   [[nodiscard]] bool advance_to(double t);
   void hold();
 
   ShadowConfig config_;
   std::optional<dynamics::Simulator> simulator_;
   std::deque<Command> pending_;     ///< by stamp
+  rig::CommandFollower follower_;   ///< CommandInterpretation::follower
   std::int64_t origin_ns_{0};       ///< integration time 0
   std::int64_t last_stamp_ns_{0};
+  std::int64_t previous_stamp_ns_{0};
   double last_resync_t_{0.0};
   double last_command_t_{0.0};      ///< stamp of the latest command applied, integration time [s]
   bool held_{true};                 ///< the command stands still (no ramp to stop)
