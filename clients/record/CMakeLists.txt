@@ -4,7 +4,7 @@
 # The IDL files, embedded verbatim at build time (the schema of a recording must be the IDL of its build).
 set(tt_idl_inputs "")
 foreach(idl IN ITEMS MessageHeader RigDescription Goal GoalStatus Setpoint ActuatorCommand IkStatus RigState
-                     RigControl TwinTruth Health)
+                     RigControl TwinTruth Health Alarm)
   list(APPEND tt_idl_inputs "${TT_IDL_DIR}/${idl}.idl")
 endforeach()
 set(tt_idl_embedded "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_idl.cpp")

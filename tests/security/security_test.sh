@@ -134,7 +134,7 @@ for p in secure.iterfind(".//f:property", ns):
 for kind in ("data_writer", "data_reader"):
     a = sorted(ET.tostring(e) for e in local.iterfind(f".//f:{kind}", ns))
     b = sorted(ET.tostring(e) for e in secure.iterfind(f".//f:{kind}", ns))
-    assert a == b and len(a) == 10, f"{kind} profiles differ from local.xml ({len(a)} vs {len(b)})"
+    assert a == b and len(a) == 11, f"{kind} profiles differ from local.xml ({len(a)} vs {len(b)})"
 EOF
   # Idempotent: a second run keeps every key and certificate and still verifies.
   sum_before="$(cat "$ks"/ca/*.key "$ks"/*/key.pem "$ks"/*/cert.pem | sha256sum)"

@@ -61,7 +61,7 @@ TEST(TtctlCli, EchoListNamesEveryTopicOnePerLine) {
   EXPECT_EQ(run.exit_status, 0) << run.err;
   EXPECT_EQ(run.out,
             "tt/rig/description\ntt/plan/goal\ntt/plan/goal_status\ntt/plan/setpoint\ntt/ik/command\n"
-            "tt/ik/status\ntt/rig/state\ntt/rig/control\ntt/twin/truth\ntt/health\n");
+            "tt/ik/status\ntt/rig/state\ntt/rig/control\ntt/twin/truth\ntt/health\ntt/monitor/alarm\n");
 }
 
 }  // namespace
