@@ -23,6 +23,7 @@
 #include "tt/dds/participant.hpp"
 #include "tt/mcap/mcap.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
+#include "tt/msgs/AlarmPubSubTypes.h"
 #include "tt/msgs/GoalPubSubTypes.h"
 #include "tt/msgs/GoalStatusPubSubTypes.h"
 #include "tt/msgs/HealthPubSubTypes.h"
@@ -46,7 +47,7 @@ using json = nlohmann::json;
 using AllTypes = std::tuple<tt::RigDescriptionPubSubType, tt::GoalPubSubType, tt::GoalStatusPubSubType,
                             tt::SetpointPubSubType, tt::ActuatorCommandPubSubType, tt::IkStatusPubSubType,
                             tt::RigStatePubSubType, tt::RigControlPubSubType, tt::TwinTruthPubSubType,
-                            tt::HealthPubSubType>;
+                            tt::HealthPubSubType, tt::AlarmPubSubType>;
 constexpr std::size_t kTypes = std::tuple_size_v<AllTypes>;
 constexpr std::size_t kPerTopic = 3;
 
@@ -118,7 +119,7 @@ struct Published {
   std::tuple<std::vector<tt::RigDescription>, std::vector<tt::Goal>, std::vector<tt::GoalStatus>,
              std::vector<tt::Setpoint>, std::vector<tt::ActuatorCommand>, std::vector<tt::IkStatus>,
              std::vector<tt::RigState>, std::vector<tt::RigControl>, std::vector<tt::TwinTruth>,
-             std::vector<tt::Health>>
+             std::vector<tt::Health>, std::vector<tt::Alarm>>
       samples;
 };
 
@@ -202,7 +203,7 @@ class Recording : public ::testing::Test {
     std::tuple<std::vector<tt::RigDescription>, std::vector<tt::Goal>, std::vector<tt::GoalStatus>,
                std::vector<tt::Setpoint>, std::vector<tt::ActuatorCommand>, std::vector<tt::IkStatus>,
                std::vector<tt::RigState>, std::vector<tt::RigControl>, std::vector<tt::TwinTruth>,
-               std::vector<tt::Health>>
+               std::vector<tt::Health>, std::vector<tt::Alarm>>
         samples;
     int code{-1};
     std::string output;
