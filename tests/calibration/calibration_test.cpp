@@ -97,10 +97,15 @@ double tolerance_of(Parameter p) {
 
 TEST(Calibration, RecoversAnOffNominalServoRigFromTheExcitationGoal) {
   const dynamics::Model truth = true_model();
-  const calibration::Excitation x{};
+  calibration::Excitation x{};
+  x.duration = 8.0;  // shorter than the goal's default, to keep the test quick; still 3-9 periods of each sine
   const calibration::Recording rec =
       record(truth, [&](double t) { return calibration::excitation_path(x, t); }, x.duration, 11);
-  const calibration::Result res = calibration::identify(nominal_model(), rec);
+  calibration::Options options;
+  options.on_iteration = [](int i, double cost, double sl, double sf) {
+    std::printf("iteration %d: cost %.6g, noise %.3g m, %.3g N\n", i, cost, sl, sf);
+  };
+  const calibration::Result res = calibration::identify(nominal_model(), rec, options);
   std::printf("status %s: %s\n", calibration::to_string(res.status).c_str(), res.message.c_str());
   std::printf("residual rms: length %.3g m, force %.3g N, actuator %.3g N; %zu samples, %zu residual instants, %d "
               "iterations\n",
@@ -146,9 +151,14 @@ TEST(Calibration, RecoversAnOffNominalServoRigFromTheExcitationGoal) {
 }
 
 // At rest nothing but the stiffness is excited: the identifier must say so, not answer.
+// (The springs and the servo stay nominal here: then the nominal holding command holds the rig where it starts,
+// and nothing moves at all; off-nominal ones would make the first command a step, whose transient excites.)
 TEST(Calibration, ARecordingAtRestIsReportedIllConditioned) {
+  dynamics::Model truth = true_model();
+  truth.spring_stiffness_scale = Vec3::Ones();
+  truth.actuator.servo = nominal_model().actuator.servo;
   const calibration::Recording rec =
-      record(true_model(), [](double) { return CentroidSample{.position = Vec3(0.0, 0.0, 0.5)}; }, 2.0, 5);
+      record(truth, [](double) { return CentroidSample{.position = Vec3(0.0, 0.0, 0.5)}; }, 2.0, 5);
   const calibration::Result res = calibration::identify(nominal_model(), rec);
   std::printf("status %s: %s\n", calibration::to_string(res.status).c_str(), res.message.c_str());
   EXPECT_EQ(res.status, calibration::Status::ill_conditioned);

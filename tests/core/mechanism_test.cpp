@@ -167,5 +167,56 @@ TEST(MechanismFile, UnreadableFileNamesThePath) {
   EXPECT_NE(message.find("/nonexistent/rig.json"), std::string::npos) << message;
 }
 
+// The optional "model" section of a rig file (what tt-calibrate writes): it round-trips, a file without it
+// means the nominal values, and a bad field is named.
+TEST(RigFile, ModelSectionRoundTripsAndIsOptional) {
+  RigFile rig;
+  rig.mechanism = paper_mechanism();
+  rig.mechanism.platform.mass = 2.3;
+  rig.model.spring_stiffness_scale = Vec3(1.08, 1.0, 0.97);
+  rig.model.payload_mass = 0.25;
+  ActuatorParams a;
+  a.kind = ActuatorKind::servo;
+  a.servo.k_a = 8.1e4;
+  a.servo.c_a = 655.5;
+  a.hydraulic.position_gain = 33.0;
+  rig.model.actuator = a;
+  const RigFile back = rig_file_from_json(rig_file_to_json(rig, "a test rig"));
+  EXPECT_EQ(back.mechanism.platform.mass, 2.3);
+  EXPECT_EQ(back.model.spring_stiffness_scale, rig.model.spring_stiffness_scale);
+  EXPECT_EQ(back.model.payload_mass, 0.25);
+  ASSERT_TRUE(back.model.actuator.has_value());
+  EXPECT_EQ(back.model.actuator->kind, ActuatorKind::servo);
+  EXPECT_EQ(back.model.actuator->servo.k_a, 8.1e4);
+  EXPECT_EQ(back.model.actuator->servo.c_a, 655.5);
+  EXPECT_EQ(back.model.actuator->hydraulic.position_gain, 33.0);
+  // The mechanism alone reads the same from the extended file; the paper's file has no model section.
+  EXPECT_EQ(mechanism_from_json(rig_file_to_json(rig)).platform.mass, 2.3);
+  const RigFile paper = load_rig_file(std::filesystem::path(TT_SOURCE_DIR) / "deploy/mechanism/paper_rig.json");
+  EXPECT_EQ(paper.model.spring_stiffness_scale, Vec3::Ones());
+  EXPECT_EQ(paper.model.payload_mass, 0.0);
+  EXPECT_FALSE(paper.model.actuator.has_value());
+}
+
+TEST(RigFile, ModelSectionNamesTheBadField) {
+  const std::string mechanism = mechanism_to_json(paper_mechanism());
+  const auto with_model = [&](const std::string& model) {
+    std::string text = mechanism;
+    text.insert(text.rfind('}'), ", \"model\": " + model);
+    return error_of([&] { (void)rig_file_from_json(text); });
+  };
+  EXPECT_EQ(with_model(R"({"spring_stiffness_scale": [1, 0, 1]})"),
+            "model.spring_stiffness_scale[1]: must be finite and > 0");
+  EXPECT_EQ(with_model(R"({"spring_stiffness_scale": [1, 1]})"), "model.spring_stiffness_scale: must be an array of 3 numbers");
+  EXPECT_EQ(with_model(R"({"payload": 1})"), "model.payload: unknown field");
+  EXPECT_EQ(with_model(R"({"actuator": {"kind": "pneumatic"}})"),
+            "model.actuator.kind: must be \"rigid\", \"servo\" or \"hydraulic\"");
+  EXPECT_EQ(with_model(R"({"actuator": {"kind": "servo", "servo": {"ka": 1}}})"), "model.actuator.servo.ka: unknown field");
+  EXPECT_EQ(with_model(R"({"actuator": {"kind": "servo", "servo": {"k_a": -1}}})"),
+            "model: actuator.k_a must be finite and > 0");
+  EXPECT_EQ(with_model(R"({"actuator": {"kind": "hydraulic", "hydraulic": {"valve": 1}}})"),
+            "model.actuator.hydraulic.valve: unknown field");
+}
+
 }  // namespace
 }  // namespace tt

@@ -28,8 +28,10 @@ constexpr const char* kUsage = R"(usage: tt-twin [options]          (the DDS twi
 The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig/description, tt/rig/state
 (what the rig's sensors would report), tt/twin/truth and tt/health. Starts DISABLED, like hardware.
 
-  --actuator rigid|servo|hydraulic   actuator model (default servo)
-  --mechanism FILE         rig file (default $TT_MECHANISM_FILE, else the paper's rig)
+  --actuator rigid|servo|hydraulic   actuator model (default: the rig file's, else servo)
+  --mechanism FILE         rig file (default $TT_MECHANISM_FILE, else the paper's rig); its optional "model"
+                           section (per-spring stiffness, payload, actuator parameters; tt-calibrate writes
+                           it) gives the defaults of the options below
   --start X,Y,Z            starts at rest in equilibrium with its centroid there (default 0,0,0.5)
   --gravity                gravity along -z
   --payload KG             point mass fixed at the centroid (default 0)
@@ -78,18 +80,22 @@ TwinOptions parse_options(cli::Args& args) {
   TwinOptions o;
   const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
   const std::string mechanism = args.string("--mechanism", env_mechanism ? env_mechanism : "");
-  o.model.mechanism = mechanism.empty() ? paper_mechanism() : load_mechanism(mechanism);
-  o.model.actuator.kind = actuator_kind_from_string(args.string("--actuator", "servo"));
+  // The rig file's "model" section (a calibrated rig) gives the defaults; the options below override it.
+  if (!mechanism.empty()) dynamics::apply(load_rig_file(mechanism), o.model);
+  o.model.actuator.kind = actuator_kind_from_string(args.string("--actuator", to_string(o.model.actuator.kind)));
   o.model.gravity = args.flag("--gravity");
-  o.model.payload_mass = args.number("--payload", 0.0);
+  o.model.payload_mass = args.number("--payload", o.model.payload_mass);
   o.model.actuator.servo.k_a = args.positive("--servo-stiffness", o.model.actuator.servo.k_a);
   o.model.actuator.servo.c_a = args.number("--servo-damping", o.model.actuator.servo.c_a);
   HydraulicParams& h = o.model.actuator.hydraulic;
+  const double file_no_load_speed = h.no_load_speed;
   h.no_load_speed = args.positive("--no-load-speed", h.no_load_speed);
   h.supply_pressure = args.positive("--supply-pressure", h.supply_pressure);
   h.position_gain = args.positive("--position-gain", h.position_gain);
   // A rate feed-forward sized for another valve would make the loop lead or lag: it follows the valve.
-  h.feedforward_gain = args.number("--feedforward-gain", 1.0 / h.no_load_speed);
+  // (A rig file that names the gain keeps it unless the valve is resized here.)
+  const bool valve_resized = h.no_load_speed != file_no_load_speed;
+  h.feedforward_gain = args.number("--feedforward-gain", valve_resized ? 1.0 / h.no_load_speed : h.feedforward_gain);
   if (auto s = args.value("--start")) o.start = parse_vector("--start", *s);
   o.command_timeout = args.positive("--command-timeout", o.command_timeout);
   o.max_lockstep_jump = args.positive("--max-lockstep-jump", o.max_lockstep_jump);

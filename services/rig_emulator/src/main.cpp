@@ -19,6 +19,7 @@
 #include "tt/cli/args.hpp"
 #include "tt/cli/realtime.hpp"
 #include "tt/core/mechanism_file.hpp"
+#include "tt/dynamics/model.hpp"
 #include "tt/dds/clock.hpp"
 #include "tt/dds/node.hpp"
 #include "tt/dds/shutdown.hpp"
@@ -33,7 +34,8 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
 
   --port N            TCP port (default 1502; 0: any free port)
   --rate HZ           controller cycle rate (default 1000)
-  --mechanism FILE    mechanism file (default: $TT_MECHANISM_FILE, else the paper's rig)
+  --mechanism FILE    rig file (default: $TT_MECHANISM_FILE, else the paper's rig); its optional "model"
+                      section sets per-spring stiffness, payload and the hydraulic parameters
   --start X,Y,Z       the platform starts at rest in equilibrium at this centroid [m] (default 0,0,0.5)
   --payload KG        mass carried at the centroid (default 0)
   --gravity           gravity along -z
@@ -79,12 +81,14 @@ int main(int argc, char** argv) {
     server.cycle_period = 1.0 / args.positive("--rate", 1000.0);
     tt::rig_emulator::ControllerOptions controller;
     const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+    // The rig file's optional "model" section (a test rig off the nominal, a calibrated rig): per-spring
+    // stiffness, payload and the hydraulic parameters; the plant stays hydraulic whatever kind it names.
     if (const auto file = args.value("--mechanism"))
-      controller.model.mechanism = tt::load_mechanism(*file);
+      tt::dynamics::apply(tt::load_rig_file(*file), controller.model);
     else if (env_mechanism != nullptr && *env_mechanism != '\0')
-      controller.model.mechanism = tt::load_mechanism(env_mechanism);
+      tt::dynamics::apply(tt::load_rig_file(env_mechanism), controller.model);
     controller.model.actuator.kind = tt::ActuatorKind::hydraulic;
-    controller.model.payload_mass = args.number("--payload", 0.0);
+    controller.model.payload_mass = args.number("--payload", controller.model.payload_mass);
     if (controller.model.payload_mass < 0.0) throw std::invalid_argument("--payload: must be >= 0");
     controller.model.gravity = args.flag("--gravity");
     controller.r_start_world = parse_vec3("--start", args.string("--start", "0,0,0.5"));

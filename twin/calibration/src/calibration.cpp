@@ -372,16 +372,24 @@ Result identify(const dynamics::Model& nominal, const Recording& rec, const Opti
   dynamics::Model base = nominal;
   // The finite differences below need the prediction smooth in the parameters: integration error well under
   // the force change of a 1e-5 relative step (k_a x position error must stay below ~1e-4 N).
-  base.integrator.relative_tolerance = std::min(base.integrator.relative_tolerance, 1e-10);
-  base.integrator.absolute_tolerance_position = std::min(base.integrator.absolute_tolerance_position, 1e-13);
-  base.integrator.absolute_tolerance_velocity = std::min(base.integrator.absolute_tolerance_velocity, 1e-11);
+  base.integrator.relative_tolerance = std::min(base.integrator.relative_tolerance, 1e-9);
+  base.integrator.absolute_tolerance_position = std::min(base.integrator.absolute_tolerance_position, 1e-12);
+  base.integrator.absolute_tolerance_velocity = std::min(base.integrator.absolute_tolerance_velocity, 1e-10);
   if (servo.ok) {
     base.actuator.servo.k_a = servo.k_a;
     base.actuator.servo.c_a = servo.c_a;
   }
   if (!servo.ok || !(servo.k_a > 0) || !(servo.c_a >= 0)) {
+    // Nothing moved: report every parameter at its nominal value, none identified, rather than an answer.
+    for (int j = 0; j < kParameterCount; ++j) {
+      const auto p = static_cast<Parameter>(j);
+      out.parameters.push_back({p, value_in(nominal, p), value_in(nominal, p), kInf, false});
+    }
     out.status = Status::ill_conditioned;
-    out.message = "the servo regression has no unique solution: the commands never moved the actuators";
+    std::ostringstream msg;
+    msg << "the servo regression has no unique solution (condition number " << servo.condition
+        << "): the commands never moved the actuators; nothing is identified. Record an excitation goal";
+    out.message = msg.str();
     return out;
   }
 
@@ -465,24 +473,31 @@ Result identify(const dynamics::Model& nominal, const Recording& rec, const Opti
   double lambda = 1e-3;
   MatrixXd J(static_cast<Eigen::Index>(rows), np + nn);
   const double h = options.relative_step;
-  int it = 0;
-  for (; it < options.max_iterations; ++it) {
-    // Forward differences; a nuisance column only needs its own segment, but simulating all keeps this simple
-    // and the cost is dominated by the eight physical columns anyway.
-    const VectorXd rw = weighted(r);
+  // Forward differences of the weighted residual; column j is -d(weighted residual)/dz_j.
+  auto jacobian_at = [&](const VectorXd& zz, const VectorXd& rw) -> bool {
     for (Eigen::Index j = 0; j < np + nn; ++j) {
-      VectorXd zp = z;
+      VectorXd zp = zz;
       const double step = j < np ? h : 1e-2;
       zp(j) += step;
       VectorXd rp;
-      if (!residual(zp, rp, message)) {
-        out.status = Status::failed;
-        out.message = "simulation failed while differentiating: " + message;
-        return out;
-      }
-      J.col(j) = (rw - weighted(rp)) / step;  // d(weighted residual of the prediction)/dz, sign of -dr/dz
+      if (!residual(zp, rp, message)) return false;
+      J.col(j) = (rw - weighted(rp)) / step;
     }
-    // Levenberg-Marquardt on the normal equations: (J^T J + lambda diag) dz = J^T r.
+    return true;
+  };
+  int it = 0;
+  bool jacobian_current = false;  // J was taken at z (no step accepted since)
+  bool converged = false;
+  while (it < options.max_iterations && !converged) {
+    ++it;
+    const VectorXd rw = weighted(r);
+    if (!jacobian_at(z, rw)) {
+      out.status = Status::failed;
+      out.message = "simulation failed while differentiating: " + message;
+      return out;
+    }
+    jacobian_current = true;
+    // Levenberg-Marquardt on the normal equations: (J^T J + lambda diag(J^T J)) dz = J^T r.
     const MatrixXd JtJ = J.transpose() * J;
     const VectorXd Jtr = J.transpose() * rw;
     bool improved = false;
@@ -502,32 +517,26 @@ Result identify(const dynamics::Model& nominal, const Recording& rec, const Opti
           lambda = std::max(lambda / 5.0, 1e-9);
           refit_noise(r);
           cost = weighted(r).squaredNorm();
-          if (gain < 1e-7 && dz.head(np).cwiseAbs().maxCoeff() < 1e-6) it = options.max_iterations;
+          jacobian_current = false;
+          // Converged: the step is a small fraction of every parameter's standard deviation (the noise weights
+          // are refitted each iteration, so the cost itself is no measure of progress).
+          const VectorXd std_z = JtJ.ldlt().solve(MatrixXd::Identity(np + nn, np + nn)).diagonal().cwiseSqrt();
+          converged = gain < 1e-9 || (dz.head(np).cwiseAbs().array() < 0.05 * std_z.head(np).array()).all();
+          if (converged) jacobian_current = true;  // a step that small leaves the Jacobian as it is
           break;
         }
       }
       lambda *= 10.0;
     }
-    if (!improved) break;
+    if (options.on_iteration) options.on_iteration(it, cost, sigma_length, sigma_force);
+    if (!improved) converged = true;  // no step lowers the cost: at the minimum within the differences' noise
   }
-  out.iterations = std::min(it + 1, options.max_iterations);
-
-  // Final Jacobian at the estimate for the covariance and the condition number (the loop's last one is one
-  // step behind).
-  {
-    const VectorXd rw = weighted(r);
-    for (Eigen::Index j = 0; j < np + nn; ++j) {
-      VectorXd zp = z;
-      const double step = j < np ? h : 1e-2;
-      zp(j) += step;
-      VectorXd rp;
-      if (!residual(zp, rp, message)) {
-        out.status = Status::failed;
-        out.message = "simulation failed at the estimate: " + message;
-        return out;
-      }
-      J.col(j) = (rw - weighted(rp)) / step;
-    }
+  out.iterations = it;
+  // The covariance and the condition number at the estimate.
+  if (!jacobian_current && !jacobian_at(z, weighted(r))) {
+    out.status = Status::failed;
+    out.message = "simulation failed at the estimate: " + message;
+    return out;
   }
   // The physical columns with the nuisance projected out: their conditioning given the unknown initial states.
   MatrixXd Jp = J.leftCols(np);

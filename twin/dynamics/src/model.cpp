@@ -31,4 +31,20 @@ void validate(const Model& model) {
   require(i.max_steps_per_advance > 0, "integrator.max_steps_per_advance must be > 0");
 }
 
+void apply(const RigFile& rig, Model& model) {
+  model.mechanism = rig.mechanism;
+  model.spring_stiffness_scale = rig.model.spring_stiffness_scale;
+  model.payload_mass = rig.model.payload_mass;
+  if (rig.model.actuator) model.actuator = *rig.model.actuator;
+}
+
+RigFile rig_file_of(const Model& model) {
+  RigFile rig;
+  rig.mechanism = model.mechanism;
+  rig.model.spring_stiffness_scale = model.spring_stiffness_scale;
+  rig.model.payload_mass = model.payload_mass;
+  rig.model.actuator = model.actuator;
+  return rig;
+}
+
 }  // namespace tt::dynamics

@@ -20,6 +20,7 @@
 // silent answer.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,10 @@ struct Options {
   std::size_t max_residual_samples{3000};
   /// Measurements with a command older than this are skipped (the rig held, or the recorder lost commands) [s].
   double max_command_age{0.05};
+  /// Called after each Levenberg-Marquardt iteration of the output-error fit (for a progress log): the
+  /// iteration (from 1), the weighted cost (sum of squared residuals over their fitted noise), the fitted noise
+  /// of the lengths [m] and of the forces [N].
+  std::function<void(int iteration, double cost, double sigma_length, double sigma_force)> on_iteration{};
 };
 
 struct ParameterEstimate {

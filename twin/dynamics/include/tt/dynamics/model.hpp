@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include "tt/core/actuator.hpp"
 #include "tt/core/mechanism.hpp"
+#include "tt/core/mechanism_file.hpp"
 #include "tt/core/statics.hpp"
 
 namespace tt::dynamics {
@@ -54,6 +55,14 @@ struct Model {
 /// Throws std::invalid_argument naming the first inconsistent field (non-positive mass, bad tolerance, ...):
 /// the mechanism's and the actuators' own checks, and a spool time constant > 0 (the spool is integrated).
 void validate(const Model& model);
+
+/// A rig file onto a model: the mechanism, and what its "model" section says (per-spring stiffness, payload,
+/// the actuator model and its parameters when the file has them; the model's own otherwise). The one place a
+/// process turns a rig file into the twin's constants; its command-line options apply on top.
+void apply(const RigFile& rig, Model& model);
+
+/// The rig file that describes `model` (for tt-calibrate's output): the inverse of apply().
+[[nodiscard]] RigFile rig_file_of(const Model& model);
 
 /// The integrated state. Hydraulic fields are ignored by the other models.
 struct State {
