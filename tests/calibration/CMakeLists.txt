@@ -16,11 +16,16 @@ add_dependencies(tt_calibrate_cli_test tt-calibrate)
 tt_warnings(tt_calibrate_cli_test)
 gtest_discover_tests(tt_calibrate_cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
+# The end-to-end test's oracle: nominal and calibrated rig files predicting a run, scored against its truth.
+add_executable(tt_calibration_prediction_check prediction_check.cpp)
+target_link_libraries(tt_calibration_prediction_check PRIVATE tt::calibrate_reader tt::calibration tt::mcap tt::msgs)
+tt_warnings(tt_calibration_prediction_check)
+
 # End to end through the real processes (label dds; domains 226 and 227): record a run of the off-nominal test
 # rig, identify it, check against the rig file the twin was started with.
 add_test(NAME calibration.e2e_recovers_the_test_rig
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_e2e.sh $<TARGET_FILE_DIR:tt-calibrate>
-                 ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+                 ${CMAKE_CURRENT_BINARY_DIR}/e2e $<TARGET_FILE:tt_calibration_prediction_check>)
 set_tests_properties(calibration.e2e_recovers_the_test_rig PROPERTIES
   LABELS "dds;slow" TIMEOUT 900 FIXTURES_REQUIRED tt_calibration_shm)
 add_test(NAME calibration.shm_clean COMMAND bash "${PROJECT_SOURCE_DIR}/tests/dds/clean_shm.sh" 226 227)

@@ -5,20 +5,31 @@
 # rig and never reading tt/twin/truth, must recover the test rig's values within the issue's tolerances, and the
 # calibrated model must predict the eq. 32 run's forces at least 10 times better than the nominal one. The oracle
 # is test_rig.json, the file the twin was started with.
-# usage: calibrate_e2e.sh BIN_DIR OUTPUT_DIR
+# usage: calibrate_e2e.sh BIN_DIR OUTPUT_DIR PREDICTION_CHECK
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 bin="$1"
 out="$2"
+check="$3"
 mkdir -p "$out"
 cd "$out"
 rm -f fit.mcap validate.mcap report.json calibrated.json
+# A run is started again (at most twice) only when tt-mission says the loop never answered its goal (exit 3,
+# "no planner answered"): a start-up race of the processes, not what this test is about; anything else fails.
 for run in fit validate; do
-  if ! "$bin/tt-launch" "$here/calibrate_$run.json" >"$run-launch.log" 2>&1; then
-    echo "FAIL: the $run run did not complete (tail of $out/$run-launch.log):"
+  for attempt in 1 2 3; do
+    code=0
+    "$bin/tt-launch" "$here/calibrate_$run.json" >"$run-launch.log" 2>&1 || code=$?
+    [ "$code" -eq 0 ] && break
+    if [ "$attempt" -lt 3 ] && grep -q "no planner answered" "$run-launch.log"; then
+      echo "RETRY: the $run run: no planner answered the goal (attempt $attempt)"
+      cp "$run-launch.log" "$run-launch.$attempt.log"
+      continue
+    fi
+    echo "FAIL: the $run run did not complete (exit $code; tail of $out/$run-launch.log):"
     tail -30 "$run-launch.log"
     exit 1
-  fi
+  done
 done
 status=0
 "$bin/tt-calibrate" fit.mcap --nominal "$here/../../deploy/mechanism/paper_rig.json" --validate validate.mcap \
@@ -44,9 +55,9 @@ while read -r name true_value tolerance; do
     "$tolerance" "$ok"
   [ "$ok" = '"ok"' ] || failed=1
 done < <(jq -r '.[] | "\(.[0]) \(.[1]) \(.[2])"' <<<"$truth")
-ratio="$(jq -r '.validation.force_error_ratio' report.json)"
-echo "validation on eq. 32: $(jq -c .validation report.json)"
-jq -e '.validation.force_error_ratio >= 10' report.json >/dev/null || { echo "FAIL: ratio $ratio < 10"; failed=1; }
+echo "tt-calibrate's own validation (against the noisy measurements): $(jq -c .validation report.json)"
+# The 10x of issue 14, scored against the truth (tt/twin/truth: the oracle, never tt-calibrate's input).
+"$check" validate.mcap "$here/../../deploy/mechanism/paper_rig.json" calibrated.json 10 || failed=1
 # The calibrated rig file carries what was found in its model section (tt-twin and the emulator read it).
 jq -e '.model.spring_stiffness_scale | length == 3' calibrated.json >/dev/null || { echo "FAIL: no model section"; failed=1; }
 [ "$failed" -eq 0 ] && echo "PASS"
