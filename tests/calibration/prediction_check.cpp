@@ -9,8 +9,6 @@
 #include <map>
 #include <string>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include "tt/calibrate/recording_reader.hpp"
 #include "tt/calibration/calibration.hpp"
 #include "tt/dynamics/model.hpp"
@@ -29,14 +27,8 @@ std::map<std::int64_t, tt::TwinTruth> truth_by_stamp(const std::string& path) {
   if (!channel) return out;
   for (const auto& m : reader.messages()) {
     if (m.channel_id != *channel) continue;
-    tt::mcap::Bytes cdr = m.data;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload;
-    payload.data = cdr.data();
-    payload.length = static_cast<std::uint32_t>(cdr.size());
-    payload.max_size = payload.length;
     tt::TwinTruth t;
-    const bool ok = tt::TwinTruthPubSubType{}.deserialize(&payload, &t);
-    payload.data = nullptr;
+    const bool ok = tt::calibrate::decode<tt::TwinTruthPubSubType>(m.data, t);
     if (ok) out[t.header().stamp_ns()] = t;
   }
   return out;

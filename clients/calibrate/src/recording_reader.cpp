@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include "tt/mcap/mcap.hpp"
 #include "tt/msgs/ActuatorCommandPubSubTypes.h"
 #include "tt/msgs/RigDescriptionPubSubTypes.h"
@@ -13,24 +11,6 @@
 
 namespace tt::calibrate {
 namespace {
-
-// CDR bytes of one message (with their encapsulation header) -> a sample; false when they do not decode.
-template <class PubSubType>
-bool decode(const mcap::Bytes& bytes, typename PubSubType::type& out) {
-  mcap::Bytes cdr = bytes;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload;
-  payload.data = cdr.data();
-  payload.length = static_cast<std::uint32_t>(cdr.size());
-  payload.max_size = payload.length;
-  bool ok = false;
-  try {
-    ok = PubSubType{}.deserialize(&payload, &out);
-  } catch (const std::exception&) {
-    ok = false;  // Fast CDR throws on a buffer that ends early
-  }
-  payload.data = nullptr;  // not the payload's to free
-  return ok;
-}
 
 Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 

@@ -8,8 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include "tt/calibration/calibration.hpp"
 #include "tt/core/actuator.hpp"
+#include "tt/mcap/mcap.hpp"
 
 namespace tt::calibrate {
 
@@ -31,6 +34,25 @@ struct LoadedRecording {
   std::size_t commands{0};
   std::vector<std::string> problems;  ///< damage the MCAP reader found, undecodable samples
 };
+
+/// The CDR bytes of one recorded message (with their encapsulation header) -> a sample of a generated type;
+/// false when they do not decode.
+template <class PubSubType>
+bool decode(const mcap::Bytes& bytes, typename PubSubType::type& out) {
+  mcap::Bytes cdr = bytes;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  payload.data = cdr.data();
+  payload.length = static_cast<std::uint32_t>(cdr.size());
+  payload.max_size = payload.length;
+  bool ok = false;
+  try {
+    ok = PubSubType{}.deserialize(&payload, &out);
+  } catch (const std::exception&) {
+    ok = false;  // Fast CDR throws on a buffer that ends early
+  }
+  payload.data = nullptr;  // not the payload's to free
+  return ok;
+}
 
 /// Throws std::runtime_error with a message for people when the file cannot be read, is not MCAP, or holds
 /// no tt/rig/state or no tt/ik/command channel.
