@@ -193,3 +193,32 @@ TEST(Calibration, ExcitationPathStartsAndEndsAtRest) {
 }
 
 }  // namespace
+
+namespace {
+
+// The excitation goal designed before it is run: inside the rig's limits, and on the nominal rig's own run every
+// parameter identified with a condition number far below the limit.
+TEST(Calibration, TheExcitationGoalIsInsideTheLimitsAndIdentifiesEveryParameter) {
+  calibration::Excitation x{};
+  x.duration = 8.0;
+  const calibration::ExcitationDesign d = calibration::design_excitation(nominal_model(), x, kNoiseLength, kNoiseForce);
+  std::printf("lengths %.3f-%.3f m, rate max %.3f m/s, acceleration max %.2f m/s^2; %s: %s\n",
+              d.length_min.minCoeff(), d.length_max.maxCoeff(), d.rate_max, d.acceleration_max,
+              calibration::to_string(d.identification.status).c_str(), d.identification.message.c_str());
+  EXPECT_TRUE(d.violations.empty()) << names(d.violations);
+  EXPECT_EQ(d.identification.status, calibration::Status::ok) << d.identification.message;
+  EXPECT_LT(d.identification.condition_number_platform, 1e3);
+  for (const auto& e : d.identification.parameters)
+    EXPECT_LT(e.std, 0.5 * tolerance_of(e.parameter) * e.nominal) << calibration::to_string(e.parameter);
+}
+
+TEST(Calibration, AnExcitationOutsideTheStrokeIsRefusedBeforeItIsRun) {
+  calibration::Excitation x{};
+  x.amplitude = Vec3(0.5, 0.1, 0.06);  // x swings 0.5 m off the axis: beyond the 1.2 m stroke
+  const calibration::ExcitationDesign d = calibration::design_excitation(nominal_model(), x, kNoiseLength, kNoiseForce);
+  EXPECT_FALSE(d.violations.empty());
+  EXPECT_EQ(d.identification.status, calibration::Status::no_data);
+  EXPECT_NE(d.identification.message.find("limits"), std::string::npos) << d.identification.message;
+}
+
+}  // namespace

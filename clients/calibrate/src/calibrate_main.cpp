@@ -18,6 +18,8 @@ namespace {
 constexpr const char* kUsage = R"(usage: tt-calibrate RECORDING.mcap [--nominal FILE] [--rig-out FILE] [--report FILE]
                     [--condition-max N] [--relative-std-max F] [--allow-ill-conditioned] [--gravity on|off]
                     [--validate OTHER.mcap]
+       tt-calibrate --excitation [--duration S] [--nominal FILE] [--report FILE] [--noise-length M]
+                    [--noise-force N]
 
 Identifies the rig's spring stiffnesses (per spring), spring damping, platform mass (with anything fixed at its
 centroid) and inertia, and the servo actuators' stiffness and damping from a tt-record recording of
@@ -35,6 +37,10 @@ residuals, samples used).
   --validate OTHER.mcap  predict another recording of the same rig (a trajectory the fit did not see) with the
                          nominal and with the calibrated model, from its first measured state, commands applied
                          as the lockstep twin applies them; the report's "validation" gives both rms errors
+--excitation designs the excitation goal instead (tt::calibration::excitation_path: three sines in x, y, z, faded
+in and out, about 0,0,0.5): checks it against the nominal rig's limits and identifies the nominal rig's own
+simulated run of it with the given sensor noise (default 1e-5 m, 0.5 N), and reports the path, the limits it
+reaches, the condition numbers and the standard deviations a run of it can expect (report to stdout by default).
 Exit status: 0 every parameter identified; 3 ill-conditioned (report written, rig file only with
 --allow-ill-conditioned); 4 no usable data or an actuator model it does not identify (report written);
 1 bad options or a file that cannot be read or is not an MCAP recording of a rig.
@@ -48,6 +54,82 @@ std::filesystem::path with_suffix(const std::filesystem::path& p, const std::str
 }
 
 nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
+
+nlohmann::ordered_json parameters_json(const tt::calibration::Result& res) {
+  nlohmann::ordered_json params = nlohmann::ordered_json::array();
+  for (const auto& e : res.parameters) {
+    params.push_back({{"name", tt::calibration::to_string(e.parameter)},
+                      {"unit", tt::calibration::unit_of(e.parameter)},
+                      {"nominal", e.nominal},
+                      {"estimate", e.estimate},
+                      {"std", number_or_null(e.std)},
+                      {"identified", e.identified}});
+  }
+  return params;
+}
+
+int exit_status(tt::calibration::Status status) {
+  switch (status) {
+    case tt::calibration::Status::ok: return 0;
+    case tt::calibration::Status::ill_conditioned: return 3;
+    default: return 4;
+  }
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return;
+  }
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path + ": cannot be written");
+  spdlog::info("report {}", path);
+}
+
+// --excitation: the goal's design report.
+int run_excitation(tt::cli::Args& args) {
+  const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+  const std::string nominal_file = args.string("--nominal", env_mechanism ? env_mechanism : "");
+  tt::calibration::Excitation x;
+  x.duration = args.positive("--duration", x.duration);
+  if (x.duration < 2.0 * x.fade) throw std::invalid_argument("--duration: must be at least twice the fade (3 s)");
+  const double noise_length = args.positive("--noise-length", 1e-5);
+  const double noise_force = args.positive("--noise-force", 0.5);
+  const std::string report_out = args.string("--report", "-");
+  args.finish();
+  tt::dynamics::Model nominal{};
+  if (!nominal_file.empty()) tt::dynamics::apply(tt::load_rig_file(nominal_file), nominal);
+  tt::calibration::Options options;
+  options.on_iteration = [](int i, double cost, double sl, double sf) {
+    spdlog::info("output-error iteration {}: weighted cost {:.6g}, fitted noise {:.3g} m, {:.3g} N", i, cost, sl, sf);
+  };
+  const tt::calibration::ExcitationDesign d =
+      tt::calibration::design_excitation(nominal, x, noise_length, noise_force, options);
+  const tt::calibration::Result& res = d.identification;
+  spdlog::info("excitation: {}: {}", tt::calibration::to_string(res.status), res.message);
+  nlohmann::ordered_json violations = nlohmann::ordered_json::array();
+  for (const auto& v : d.violations) violations.push_back(tt::describe(v));
+  const auto v3 = [](const tt::Vec3& v) { return nlohmann::ordered_json{v[0], v[1], v[2]}; };
+  const nlohmann::ordered_json report = {
+      {"excitation",
+       {{"center_m", v3(x.center)}, {"amplitude_m", v3(x.amplitude)}, {"frequency_hz", v3(x.frequency)},
+        {"phase_rad", v3(x.phase)}, {"duration_s", x.duration}, {"fade_s", x.fade}}},
+      {"limits",
+       {{"inside", d.violations.empty()}, {"violations", violations}, {"length_min_m", v3(d.length_min)},
+        {"length_max_m", v3(d.length_max)}, {"rate_max_m_s", d.rate_max},
+        {"acceleration_max_m_s2", d.acceleration_max}}},
+      {"sensor_noise", {{"length_m", noise_length}, {"force_n", noise_force}}},
+      {"status", tt::calibration::to_string(res.status)},
+      {"message", res.message},
+      {"condition_number",
+       {{"platform", number_or_null(res.condition_number_platform)},
+        {"actuator", number_or_null(res.condition_number_actuator)},
+        {"limit", options.condition_max}}},
+      {"parameters", parameters_json(res)}};
+  write_text(report_out, report.dump(2) + "\n");
+  return exit_status(res.status);
+}
 
 // Prediction error of `model` on a recording: rms over every measurement of its first segment.
 struct PredictionError {
@@ -112,6 +194,7 @@ int run(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
+  if (!recording_argument && args.flag("--excitation")) return run_excitation(args);
   const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
   const std::string nominal_file = args.string("--nominal", env_mechanism ? env_mechanism : "");
   const std::optional<std::string> rig_out_option = args.value("--rig-out");
@@ -171,16 +254,7 @@ int run(int argc, char** argv) {
   report["samples_used"] = res.samples_used;
   report["residual_samples"] = res.residual_samples;
   report["iterations"] = res.iterations;
-  nlohmann::ordered_json params = nlohmann::ordered_json::array();
-  for (const auto& e : res.parameters) {
-    params.push_back({{"name", tt::calibration::to_string(e.parameter)},
-                      {"unit", tt::calibration::unit_of(e.parameter)},
-                      {"nominal", e.nominal},
-                      {"estimate", e.estimate},
-                      {"std", number_or_null(e.std)},
-                      {"identified", e.identified}});
-  }
-  report["parameters"] = params;
+  report["parameters"] = parameters_json(res);
   report["payload_mass_kg"] = {{"estimate", res.model.total_mass() - nominal.total_mass()},
                                {"note", "mass above the nominal: a payload fixed at the centroid and a heavier "
                                         "plate cannot be told apart"}};
@@ -198,20 +272,8 @@ int run(int argc, char** argv) {
     if (!out) throw std::runtime_error(rig_out.string() + ": cannot be written");
     spdlog::info("rig file {}", rig_out.string());
   }
-  const std::string text = report.dump(2) + "\n";
-  if (report_out == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-  } else {
-    std::ofstream out(report_out);
-    out << text;
-    if (!out) throw std::runtime_error(report_out + ": cannot be written");
-    spdlog::info("report {}", report_out);
-  }
-  switch (res.status) {
-    case tt::calibration::Status::ok: return 0;
-    case tt::calibration::Status::ill_conditioned: return 3;
-    default: return 4;
-  }
+  write_text(report_out, report.dump(2) + "\n");
+  return exit_status(res.status);
 }
 
 }  // namespace

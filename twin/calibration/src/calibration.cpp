@@ -9,7 +9,10 @@
 
 #include <Eigen/Dense>
 
+#include <random>
+
 #include "tt/core/kinematics.hpp"
+#include "tt/core/workspace.hpp"
 #include "tt/dynamics/dynamics.hpp"
 #include "tt/dynamics/simulator.hpp"
 
@@ -593,6 +596,85 @@ Result identify(const dynamics::Model& nominal, const Recording& rec, const Opti
   if (out.status == Status::ill_conditioned)
     msg << ". The recording does not excite every parameter: record an excitation goal (tt-calibrate README)";
   out.message = msg.str();
+  return out;
+}
+
+ExcitationDesign design_excitation(const dynamics::Model& nominal, const Excitation& x, double noise_length,
+                                   double noise_force, const Options& options) {
+  dynamics::validate(nominal);
+  ExcitationDesign out;
+  const Mechanism& mech = nominal.mechanism;
+  const double scale = nominal.actuator.kind == ActuatorKind::servo ? 1.0 + mech.k / nominal.actuator.servo.k_a : 1.0;
+  const auto path = [&](double t) { return excitation_path(x, t); };
+  const dynamics::CommandSchedule commands = dynamics::ik_command_schedule(mech, path, scale);
+  const int n = static_cast<int>(std::lround(x.duration * 1000.0));
+  out.length_min = Vec3::Constant(kInf);
+  out.length_max = Vec3::Constant(-kInf);
+  auto keep_first = [&](const LimitViolations& found) {
+    for (const LimitViolation& v : found) {
+      const bool seen = std::any_of(out.violations.begin(), out.violations.end(),
+                                    [&](const LimitViolation& w) { return name(w) == name(v); });
+      if (!seen) out.violations.push_back(v);
+    }
+  };
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * 1e-3;
+    const dynamics::CommandSample c = commands.at(t);
+    const Vec3 l = c.length / scale;  // the pose's lengths, without the servo's deflection
+    out.length_min = out.length_min.cwiseMin(l);
+    out.length_max = out.length_max.cwiseMax(l);
+    out.rate_max = std::max(out.rate_max, c.rate.cwiseAbs().maxCoeff());
+    out.acceleration_max = std::max(out.acceleration_max, c.acceleration.cwiseAbs().maxCoeff());
+    LimitViolations found;
+    check_speed(mech, Quantity::length_rate_commanded, c.rate, found);
+    check_acceleration(mech, c.acceleration, found);
+    if (k % 10 == 0) {
+      const WorkspaceVerdict w = check_workspace(mech, path(t).position);
+      found.insert(found.end(), w.violations.begin(), w.violations.end());
+    }
+    keep_first(found);
+  }
+  if (!out.violations.empty()) {
+    out.identification.status = Status::no_data;
+    out.identification.message = "the excitation breaks the rig's limits: " + names(out.violations);
+    return out;
+  }
+  // The nominal rig's run of it, sampled as the lockstep twin reports (a measurement after each command).
+  Recording rec;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Vec3 start_force;
+  const dynamics::State start = dynamics::equilibrium_state(nominal, path(0.0).position, &start_force);
+  dynamics::Simulator sim(nominal, start,
+                          dynamics::CommandSchedule::constant(dynamics::holding_command(nominal, start, start_force)));
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * 1e-3;
+    if (!sim.advance_to(t).ok()) {
+      out.identification.status = Status::failed;
+      out.identification.message = "the nominal rig's simulation along the excitation failed";
+      return out;
+    }
+    const dynamics::CommandSample c = commands.at(t);
+    sim.set_command(c.length, c.rate);
+    rec.commands.push_back({.t = t, .length = c.length, .rate = c.rate});
+    const dynamics::Evaluation e = dynamics::evaluate(nominal, sim.state(), sim.command());
+    Measurement m;
+    m.t = t;
+    m.length = e.actuator_length;
+    m.length_rate = e.actuator_rate;
+    m.force = e.actuator_force;
+    for (int i = 0; i < 3; ++i) {
+      m.length[i] += noise_length * unit(rng);
+      m.force[i] += noise_force * unit(rng);
+    }
+    m.pose_valid = true;
+    m.r_world = sim.state().r_world;
+    m.q_world_platform = sim.state().q_world_platform;
+    m.v_world = sim.state().v_world;
+    m.omega_body = sim.state().omega_body;
+    rec.measurements.push_back(m);
+  }
+  out.identification = identify(nominal, rec, options);
   return out;
 }
 

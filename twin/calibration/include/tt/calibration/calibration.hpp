@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "tt/core/limits.hpp"
 #include "tt/core/trajectory.hpp"
 #include "tt/dynamics/model.hpp"
 
@@ -172,5 +173,25 @@ struct Excitation {
   double fade{1.5};                  ///< fade-in and fade-out time [s]
 };
 [[nodiscard]] CentroidSample excitation_path(const Excitation& excitation, double t);
+
+/// What an excitation would give before it is run: the rig's limits along it, and the identification of the
+/// nominal rig's own simulated run of it (what identify() would report on a rig that is the nominal one).
+struct ExcitationDesign {
+  /// Limits broken along the path (the unloaded workspace every 10 ms, the IK lengths' rates and
+  /// accelerations every 1 ms), the first of each name; empty: the path is inside the limits.
+  LimitViolations violations;
+  Vec3 length_min{Vec3::Zero()};     ///< per actuator over the path [m]
+  Vec3 length_max{Vec3::Zero()};     ///< [m]
+  double rate_max{0.0};              ///< largest |dl/dt| [m/s]
+  double acceleration_max{0.0};      ///< largest |d2l/dt2| [m/s^2]
+  /// identify() on the nominal rig driven along the path at 1 kHz by its quasi-static servo commands, as the
+  /// lockstep twin applies them, with Gaussian sensor noise of the given standard deviations (fixed seed):
+  /// its condition numbers and standard deviations are what a run of the goal can expect. Not run (status
+  /// no_data) when the path breaks a limit.
+  Result identification;
+};
+[[nodiscard]] ExcitationDesign design_excitation(const dynamics::Model& nominal, const Excitation& excitation,
+                                                 double noise_length, double noise_force,
+                                                 const Options& options = {});
 
 }  // namespace tt::calibration
