@@ -174,6 +174,17 @@ TEST(Calibration, AnEmptyRecordingIsNoData) {
   EXPECT_FALSE(res.message.empty());
 }
 
+// The hydraulic model's parameters are not identified: said, not answered with the servo's.
+TEST(Calibration, AHydraulicRigIsUnsupported) {
+  dynamics::Model hydraulic = nominal_model();
+  hydraulic.actuator.kind = ActuatorKind::hydraulic;
+  calibration::Recording rec;
+  rec.commands.push_back({.t = 0.0, .length = Vec3::Constant(0.8), .rate = Vec3::Zero()});
+  const calibration::Result res = calibration::identify(hydraulic, rec);
+  EXPECT_EQ(res.status, calibration::Status::unsupported);
+  EXPECT_NE(res.message.find("hydraulic"), std::string::npos) << res.message;
+}
+
 TEST(Calibration, ExcitationPathStartsAndEndsAtRest) {
   const calibration::Excitation x{};
   for (const double t : {0.0, x.duration}) {

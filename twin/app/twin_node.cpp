@@ -34,7 +34,7 @@ The dynamic twin as a rig: reads tt/ik/command and tt/rig/control, writes tt/rig
                            it) gives the defaults of the options below
   --start X,Y,Z            starts at rest in equilibrium with its centroid there (default 0,0,0.5)
   --gravity                gravity along -z
-  --payload KG             point mass fixed at the centroid (default 0)
+  --payload KG             point mass fixed at the centroid (default: the rig file's, else 0)
   --servo-stiffness N/M    servo k_a (default 1e5);  --servo-damping NS/M  servo c_a (default 600)
   --no-load-speed M/S      hydraulic valve sizing: unloaded speed at full opening (default 3.0)
   --supply-pressure PA     hydraulic supply pressure (default 50e5)

@@ -37,7 +37,7 @@ map of services/bridge/REGISTER_MAP.md, backed by the hydraulic twin model stepp
   --mechanism FILE    rig file (default: $TT_MECHANISM_FILE, else the paper's rig); its optional "model"
                       section sets per-spring stiffness, payload and the hydraulic parameters
   --start X,Y,Z       the platform starts at rest in equilibrium at this centroid [m] (default 0,0,0.5)
-  --payload KG        mass carried at the centroid (default 0)
+  --payload KG        mass carried at the centroid (default: the rig file's, else 0)
   --gravity           gravity along -z
   --following-error M controller following-error bound [m] (default 0.02, for 0.05 s)
   --fault SPEC        inject a fault (repeatable); SPEC is one of
