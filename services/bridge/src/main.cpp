@@ -1,6 +1,7 @@
 // tt-bridge: the hardware bridge (DESIGN.md §1, §4). Talks Modbus/TCP to the rig's hydraulic servo controller
 // (or tt-rig-emulator) and publishes the same tt/rig/* topics as tt-twin, with RigDescription.backend hardware.
 
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,9 +27,11 @@ forces at rest that disagree with the mechanism, or a moving command stream that
   --controller HOST:PORT  the servo controller (default 127.0.0.1:1502)
   --rate HZ               control cycle (default 500)
   --command-timeout S     commands stopping for longer while the last one moved: hold and fault (default 0.2)
-  --payload KG            mass at the centroid, for the pose estimate by forward statics (default 0)
+  --payload KG            mass at the centroid, for the pose estimate by forward statics (default: the rig
+                          file's, else 0)
   --gravity               gravity along -z in the pose estimate
-  --mechanism FILE        default: $TT_MECHANISM_FILE, else the paper's rig
+  --mechanism FILE        rig file (default: $TT_MECHANISM_FILE, else the paper's rig); its optional "model"
+                          section gives the payload and the cylinders' parameters
   --heartbeat-timeout S   controller heartbeat unchanged this long faults (default 0.05)
   --controller-period S   the controller's cycle period, when its heartbeat counts its cycles (tt-rig-emulator:
                           1/its --rate): each state is stamped at the instant of the cycle that measured it, not
@@ -69,14 +72,22 @@ int main(int argc, char** argv) {
     options.port = static_cast<int>(port);
     options.rate_hz = args.positive("--rate", options.rate_hz);
     options.core.command_timeout = args.positive("--command-timeout", options.core.command_timeout);
-    options.core.payload_mass = args.number("--payload", 0.0);
+    // The rig file first: its optional "model" section (a calibrated rig) gives the payload's default and the
+    // cylinders the bridge describes and reads forces through.
+    const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
+    std::optional<tt::RigFile> rig;
+    if (const auto file = args.value("--mechanism"))
+      rig = tt::load_rig_file(*file);
+    else if (env_mechanism != nullptr && *env_mechanism != '\0')
+      rig = tt::load_rig_file(env_mechanism);
+    if (rig) {
+      options.core.mechanism = rig->mechanism;
+      options.core.payload_mass = rig->model.payload_mass;
+      if (rig->model.actuator) options.core.hydraulic = rig->model.actuator->hydraulic;
+    }
+    options.core.payload_mass = args.number("--payload", options.core.payload_mass);
     if (options.core.payload_mass < 0) throw std::invalid_argument("--payload: must be >= 0");
     options.core.gravity = args.flag("--gravity");
-    const char* env_mechanism = std::getenv("TT_MECHANISM_FILE");
-    if (const auto file = args.value("--mechanism"))
-      options.core.mechanism = tt::load_mechanism(*file);
-    else if (env_mechanism != nullptr && *env_mechanism != '\0')
-      options.core.mechanism = tt::load_mechanism(env_mechanism);
     options.core.heartbeat_timeout = args.positive("--heartbeat-timeout", options.core.heartbeat_timeout);
     options.core.controller_period = args.number("--controller-period", options.core.controller_period);
     if (!(options.core.controller_period >= 0.0) || !std::isfinite(options.core.controller_period))
