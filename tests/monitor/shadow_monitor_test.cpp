@@ -106,7 +106,12 @@ class ShadowRig {
     });
     loop_->on_data(*statuses_, [this] {
       statuses_->take_all([this](const tt::GoalStatus& s, const auto&) {
-        if (s.goal_id() == goal_id_) status_ = s;
+        if (s.goal_id() != goal_id_) return;
+        status_ = s;
+        const bool ended = s.state() == tt::GOAL_STATE_SUCCEEDED || s.state() == tt::GOAL_STATE_ABORTED ||
+                           s.state() == tt::GOAL_STATE_CANCELLED || s.state() == tt::GOAL_STATE_REJECTED;
+        if (s.state() == tt::GOAL_STATE_EXECUTING && !executing_since_ns_) executing_since_ns_ = wall_now_ns();
+        if (ended && !ended_ns_) ended_ns_ = wall_now_ns();
       });
     });
     std::vector<std::string> emulator = {TT_RIG_EMULATOR, "--port", port, "--start", "0,0,0.5", "--following-error", "0.05",
@@ -177,6 +182,8 @@ class ShadowRig {
     const auto give_up = Clock::now() + 30s;
     for (;;) {
       status_.reset();
+      executing_since_ns_.reset();
+      ended_ns_.reset();
       goals_->write(goal);
       if (!loop_->run_until([this] { return status_.has_value(); }, 10s))
         return ::testing::AssertionFailure() << "no answer to the goal\n" << logs();
@@ -215,6 +222,8 @@ class ShadowRig {
   std::vector<Received> alarms;
   std::optional<tt::RigState> last_state_;
   std::optional<tt::GoalStatus> status_;
+  std::optional<std::int64_t> executing_since_ns_;  ///< wall clock, when the goal was first reported executing
+  std::optional<std::int64_t> ended_ns_;            ///< wall clock, when it first ended
   std::uint64_t states_seen_{0};
   std::uint64_t predictions_seen_{0};
   std::optional<int> monitor_exit_;
@@ -317,7 +326,8 @@ void expect_detected(int domain, const FaultCase& c) {
   ASSERT_TRUE(injected) << "the emulator did not inject " << c.spec << "\n" << rig.logs();
   const std::int64_t fault_ns = *rig.fault_wall_ns();
   if (c.moving) {
-    ASSERT_TRUE(rig.status_ && rig.status_->state() == tt::GOAL_STATE_EXECUTING)
+    // Running at the fault: executing before it, not ended before it (the fault itself may end it since).
+    ASSERT_TRUE(rig.executing_since_ns_ && *rig.executing_since_ns_ < fault_ns && (!rig.ended_ns_ || *rig.ended_ns_ > fault_ns))
         << "the goal was not running at the fault (setup too slow?)\n" << rig.logs();
   }
   const auto first_after = [&]() -> const Received* {

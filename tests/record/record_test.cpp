@@ -231,7 +231,9 @@ TEST_F(Recording, TheIndependentReaderDecodesEveryPublishedValue) {
   require_node();
   auto [code, out] = node_check(file_);
   EXPECT_EQ(code, 0) << out;
-  EXPECT_NE(out.find("\"messages\":28"), std::string::npos) << out;
+  // The description once, kPerTopic samples of every other topic.
+  const std::string messages = "\"messages\":" + std::to_string(1 + (kTypes - 1) * kPerTopic);
+  EXPECT_NE(out.find(messages), std::string::npos) << out;
 }
 
 TEST_F(Recording, MessagesAreTheBytesThatTravelledDescriptionFirst) {
