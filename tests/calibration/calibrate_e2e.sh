@@ -14,22 +14,16 @@ check="$3"
 mkdir -p "$out"
 cd "$out"
 rm -f fit.mcap validate.mcap report.json calibrated.json
-# A run is started again (at most twice) only when tt-mission says the loop never answered its goal (exit 3,
-# "no planner answered"): a start-up race of the processes, not what this test is about; anything else fails.
+# No run is started again: a loop that does not answer its goal is a failure of ours (the main job's test runs
+# the same loop once).
 for run in fit validate; do
-  for attempt in 1 2 3; do
-    code=0
-    "$bin/tt-launch" "$here/calibrate_$run.json" >"$run-launch.log" 2>&1 || code=$?
-    [ "$code" -eq 0 ] && break
-    if [ "$attempt" -lt 3 ] && grep -q "no planner answered" "$run-launch.log"; then
-      echo "RETRY: the $run run: no planner answered the goal (attempt $attempt)"
-      cp "$run-launch.log" "$run-launch.$attempt.log"
-      continue
-    fi
+  code=0
+  "$bin/tt-launch" "$here/calibrate_$run.json" >"$run-launch.log" 2>&1 || code=$?
+  if [ "$code" -ne 0 ]; then
     echo "FAIL: the $run run did not complete (exit $code; tail of $out/$run-launch.log):"
     tail -30 "$run-launch.log"
     exit 1
-  done
+  fi
 done
 status=0
 "$bin/tt-calibrate" fit.mcap --nominal "$here/../../deploy/mechanism/paper_rig.json" --validate validate.mcap \
