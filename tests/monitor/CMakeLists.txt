@@ -1,6 +1,7 @@
 # tt::monitor's detector and thresholds (label unit, no DDS); the shadow pipeline over DDS (label dds).
 add_executable(tt_monitor_test monitor_test.cpp)
 target_link_libraries(tt_monitor_test PRIVATE tt::monitor tt::test_support GTest::gtest_main)
+target_compile_definitions(tt_monitor_test PRIVATE "TT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 tt_warnings(tt_monitor_test)
 gtest_discover_tests(tt_monitor_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 

@@ -214,5 +214,14 @@ TEST(Thresholds, FileRoundTripsAndEveryBadFileIsRefusedByName) {
   EXPECT_THROW((void)load_thresholds(path.string() + ".missing"), std::runtime_error);
 }
 
+// The thresholds deploy/deployments/shadow.json starts tt-monitor with: a file of this format, with means.
+TEST(Thresholds, TheDeployedFileLoadsWithEveryClassAndItsMeans) {
+  const Thresholds t = load_thresholds(std::string(TT_SOURCE_DIR) + "/deploy/monitor/bridge-thresholds.json");
+  EXPECT_GE(t.learned_moving.samples, kMinimumLearningSamples);
+  EXPECT_GE(t.learned_rest.samples, kMinimumLearningSamples);
+  EXPECT_GT(t.mean_window, 0);
+  EXPECT_TRUE((t.rest.length.array() < t.moving.length.array()).all()) << "at rest the bounds are the sensors'";
+}
+
 }  // namespace
 }  // namespace tt::monitor

@@ -157,7 +157,6 @@ bool ShadowTwin::apply_commands(const RigMeasurement& m) {
       const rig::SafeCommand safe = rig::make_safe(limits, c.length, c.rate);
       follower_.on_command(safe.length, safe.rate, c.stamp_ns, taken_ns, taken_ns - c.stamp_ns);
       last_command_seq_ = c.seq;
-      held_ = false;
       continue;
     }
     const double t_stamp = t_of(c.stamp_ns);
@@ -190,7 +189,8 @@ void ShadowTwin::steer_to(double t) {
     return;
   }
   const Vec3 from = simulator_->command().length;
-  simulator_->set_command(rig::make_safe(limits, from, (end.length - from) / span).length, (end.length - from) / span);
+  const rig::SafeCommand chord = rig::make_safe(limits, from, (end.length - from) / span);
+  simulator_->set_command(chord.length, chord.rate);
 }
 
 std::optional<Prediction> ShadowTwin::on_measurement(const RigMeasurement& m) {

@@ -126,7 +126,7 @@ class ShadowTwin {
   std::int64_t previous_stamp_ns_{0};
   double last_resync_t_{0.0};
   double last_command_t_{0.0};      ///< stamp of the latest command applied, integration time [s]
-  bool held_{true};                 ///< the command stands still (no ramp to stop)
+  bool held_{true};                 ///< lockstep: the command stands still (no ramp for the timeout to stop)
   bool enabled_{false};
   std::uint64_t last_command_seq_{0};
   std::uint64_t resyncs_{0};
